@@ -74,6 +74,7 @@ static void make_object(rng *r, scene_object *o, int id)
             g->b_mm[1] = o->size_mm[1] / 2;
             g->a_mm[2] = g->b_mm[2] = o->size_mm[2] / 2;
             g->width_mm = 2;
+            g->visible = 1;
         }
         snprintf(o->name, sizeof o->name, "box%d", id);
         o->mass_kg = o->size_mm[0] * o->size_mm[1] * o->size_mm[2] * 1e-9 * 300;
@@ -111,6 +112,7 @@ static void make_object(rng *r, scene_object *o, int id)
             g->a_mm[2] = 0.9 * o->size_mm[2];
             g->b_mm[2] = 0.2 * o->size_mm[2];
             g->width_mm = 1.5;
+            g->visible = 1;
         }
         snprintf(o->name, sizeof o->name, "mouse%d", id);
         o->mass_kg = rng_range(r, 0.07, 0.13);
