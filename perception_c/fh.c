@@ -5,17 +5,19 @@
  *      (optionally area-halved first, then Gaussian-smoothed; depth is
  *      smoothed by normalised convolution so holes stay holes and do not
  *      pull their neighbours towards zero);
- *   2-3. one pass over the edges, a row and a direction at a time: the
- *      sort keys (the quantised squared weights, key_of_q; SSE when there
- *      is SSE2, the same bits as the scalar path, branch-free, no sqrt),
- *      then each edge, 4 bytes (pixel << 4 | direction), appended to its
- *      key's bucket: a chain of BLOCK-edge blocks taken in order from a
- *      pool sized at create time. That is a stable counting sort without
- *      the histogram pass (no second computation of the keys);
- *   4. the FH merge a bucket (one quantised weight) at a time: union-find
- *      of one int32 a pixel (a root holds its threshold), union by size,
- *      path halving, the ends of edges prefetched; it stops once the
- *      weight passes the largest threshold given out;
+ *   2. the sort key of every edge, a row and a direction at a time (the
+ *      quantised squared weight, key_of_q; SSE when there is SSE2, the
+ *      same bits as the scalar path, branch-free, no sqrt), counted per
+ *      key: the mean weight for auto k and the bounds of the stages;
+ *   3-4. in stages of increasing weight (quartiles of the edges for the
+ *      8 and 24 neighbourhoods, one stage for 4): the stage's edges whose
+ *      ends are not yet in one component, 4 bytes each (pixel << 4 |
+ *      direction), appended to their key's bucket (a chain of BLOCK-edge
+ *      blocks from a pool sized at create time: a stable counting sort),
+ *      then the FH merge a bucket (one quantised weight) at a time:
+ *      quick-find (lab[] is every pixel's root), union by size, the ends
+ *      prefetched; it stops once the weight passes the largest threshold
+ *      given out;
  *   5. small components: ignored (label 0) or merged along the sorted
  *      edges; labels are numbered in raster order of first appearance.
  *
@@ -40,7 +42,7 @@
 #endif
 
 
-#define MAX_RADIUS 40   /* Gaussian taps each side: ceil(4 sigma), sigma <= 10 */
+#define MAX_RADIUS 40   /* Gaussian taps each side: at most 4 sigma, sigma <= 10 */
 
 /* The sort key: q (the squared weighted difference) rounded down to 8
  * significant bits over the 56 binades [2^-32, 2^24) (weights from 2^-16,
@@ -52,6 +54,7 @@
 #define Q_MIN_BITS (95u << 23)    /* 2^-32 */
 #define KEY_SHIFT  16             /* float mantissa bits dropped */
 #define N_KEYS     (56u * 128u + 1u)
+#define FH_STAGES  4              /* weight stages of the 8/24 neighbourhoods (quartiles of the edges) */
 #define BLOCK      128u           /* edges in a block of a bucket's chain, a power of 2 */
 
 static inline uint32_t key_of_q(float q)
@@ -64,26 +67,17 @@ static inline uint32_t key_of_q(float q)
     return k > N_KEYS - 1 ? N_KEYS - 1 : k;
 }
 
-/* The union-find forest is one int32 a pixel, so the random accesses of
- * the merge touch as little memory as possible (the whole forest stays in
- * L2 at camera resolutions): a child holds its parent (>= 0), a root the
- * negated float of its threshold Int(C) + k / |C| (sign bit set, so < 0 as
- * an int32). Component sizes, needed only when two components join, live
- * in their own array indexed by root. */
-static inline int32_t root_word(float thr)
-{
-    const float neg = -thr;
-    int32_t word;
-    memcpy(&word, &neg, sizeof word);
-    return word;
-}
-
-static inline float root_thr(int32_t word)
-{
-    float neg;
-    memcpy(&neg, &word, sizeof neg);
-    return -neg;
-}
+/* The components (quick-find): lab[] holds every pixel's root directly,
+ * so the test of an edge is two independent loads, and the test of the
+ * heavier edges in generation order (the filter of the stages) is
+ * cache-friendly. A join relabels the smaller component's members, found
+ * on its circular list nxt[]; a pixel is relabelled about log2 of the
+ * sizes it passes through, 2.9 times on average on the real frames. Per
+ * root, fh_comp holds the threshold Int(C) + k / |C| and the size. */
+typedef struct {
+    float   thr;
+    int32_t size;
+} fh_comp;
 
 struct fh_segmenter {
     fh_params p;
@@ -96,7 +90,7 @@ struct fh_segmenter {
     float pen;         /* weighted depth difference to a pixel without depth */
 
     float    *pl[4];   /* w*h planes: weighted R G B D(mm) */
-    uint32_t *krow;    /* w: the keys of one row and direction */
+    uint16_t *keys;    /* w*h*ndir: every edge's key, in generation order */
     float    *valid;   /* w*h: 1 where depth is valid */
     float    *scratch; /* w*h: the horizontal pass of the Gaussian */
     float    *vblur;   /* w*h: the smoothed validity mask */
@@ -106,12 +100,19 @@ struct fh_segmenter {
     uint32_t *pool;    /* n_blocks * BLOCK edges: the buckets' blocks */
     uint32_t *next_blk; /* n_blocks: the next block of the same bucket */
     size_t    n_blocks;
-    int32_t  *uf;      /* w*h union-find forest (see root_word) */
-    int32_t  *size;    /* w*h component size, valid at roots */
+    uint32_t  free_blk; /* the next unused block of the pool */
+    int32_t  *lab;     /* w*h: the root of each pixel's component */
+    fh_comp  *comp;    /* w*h: per root: threshold, size */
+    int32_t  *nxt;     /* w*h: circular member lists */
     int32_t  *map;
     int32_t  *small_labels;   /* w*h labels at scale 0.5 */
     uint32_t  head[N_KEYS];    /* first block of each bucket */
     uint32_t  wp[N_KEYS];      /* next free pool slot of each bucket, 0 = none */
+    uint32_t  count[N_KEYS];   /* edges of each key */
+    uint16_t *idx;             /* w + 8: the chosen edges of one run */
+    uint32_t  keep[BLOCK];     /* the edges of a block left to merge */
+    _Alignas(16) uint16_t lut_pos[256][8]; /* the set bits of a byte, in order */
+    uint8_t   lut_cnt[256];    /* their number */
     float     wq[N_KEYS];      /* the quantised weight of each key */
 };
 
@@ -136,15 +137,17 @@ void fh_destroy(fh_segmenter *s)
 {
     if (!s) return;
     for (int c = 0; c < 4; c++) free(s->pl[c]);
-    free(s->krow);
+    free(s->keys);
+    free(s->idx);
     free(s->valid);
     free(s->scratch);
     free(s->vblur);
     free(s->pad);
     free(s->pool);
     free(s->next_blk);
-    free(s->uf);
-    free(s->size);
+    free(s->lab);
+    free(s->comp);
+    free(s->nxt);
     free(s->map);
     free(s->small_labels);
     free(s);
@@ -194,8 +197,11 @@ fh_segmenter *fh_create(int width, int height, const fh_params *p, char *err, si
         s->wq[b] = sqrtf(q);
     }
     if (p->sigma > 0) {
-        /* Sampled Gaussian, normalised, radius ceil(4 sigma). */
-        s->radius = (int)ceil(4 * p->sigma);
+        /* Sampled Gaussian, normalised, of OpenCV's size for float images
+         * (ksize = round(8 sigma + 1) | 1, what ximgproc's GaussianBlur
+         * uses): radius 3 at sigma 0.8, whose next tap would weigh 4e-6
+         * of the centre. */
+        s->radius = ((int)lround(8 * p->sigma + 1) | 1) / 2;
         if (s->radius > MAX_RADIUS) s->radius = MAX_RADIUS;
         double sum = 0;
         for (int i = -s->radius; i <= s->radius; i++)
@@ -211,18 +217,26 @@ fh_segmenter *fh_create(int width, int height, const fh_params *p, char *err, si
         s->pl[c] = malloc(n * sizeof(float));
         if (!s->pl[c]) goto oom;
     }
-    s->krow = malloc((size_t)s->w * sizeof *s->krow);
-    if (!s->krow) goto oom;
+    s->keys = malloc(n * (size_t)s->ndir * sizeof *s->keys);
+    s->idx = malloc(((size_t)s->w + 8) * sizeof *s->idx);
+    if (!s->keys || !s->idx) goto oom;
+    for (int m = 0; m < 256; m++) {
+        int c = 0;
+        for (int j = 0; j < 8; j++)
+            if (m >> j & 1) s->lut_pos[m][c++] = (uint16_t)j;
+        s->lut_cnt[m] = (uint8_t)c;
+    }
     s->valid = malloc(n * sizeof(float));
     s->scratch = malloc(n * sizeof(float));
     s->vblur = malloc(n * sizeof(float));
     s->pad = malloc(((size_t)s->w + 2 * MAX_RADIUS) * sizeof(float));
     s->pool = malloc(s->n_blocks * BLOCK * sizeof *s->pool);
     s->next_blk = malloc(s->n_blocks * sizeof *s->next_blk);
-    s->uf = malloc(n * sizeof *s->uf);
-    s->size = malloc(n * sizeof *s->size);
+    s->lab = malloc(n * sizeof *s->lab);
+    s->comp = malloc(n * sizeof *s->comp);
+    s->nxt = malloc(n * sizeof *s->nxt);
     s->map = malloc(n * sizeof(int32_t));
-    if (!s->vblur || !s->pad || !s->valid || !s->scratch || !s->pool || !s->next_blk || !s->uf || !s->size ||
+    if (!s->vblur || !s->pad || !s->valid || !s->scratch || !s->pool || !s->next_blk || !s->lab || !s->comp || !s->nxt ||
         !s->map)
         goto oom;
     if (p->scale == 0.5) {
@@ -365,7 +379,7 @@ static void build_planes(fh_segmenter *s, const uint8_t *rgb, const float *depth
  * out: the squared weighted difference q, then key_of_q(). The SSE and the
  * scalar paths do the same IEEE operations in the same order, so they give
  * the same keys. */
-static void row_keys(const fh_segmenter *s, size_t a0, long off, int len, uint32_t *out)
+static void row_keys(const fh_segmenter *s, size_t a0, long off, int len, uint16_t *out)
 {
     const float *R = s->pl[0] + a0, *G = s->pl[1] + a0, *B = s->pl[2] + a0, *D = s->pl[3] + a0;
     const float *V = s->valid + a0;
@@ -391,7 +405,9 @@ static void row_keys(const fh_segmenter *s, size_t a0, long off, int len, uint32
                                      _mm_add_epi32(_mm_srli_epi32(t, KEY_SHIFT), one));
         __m128i big = _mm_cmpgt_epi32(k, kmax);
         k = _mm_or_si128(_mm_andnot_si128(big, k), _mm_and_si128(big, kmax));
-        _mm_storeu_si128((__m128i *)(out + x), k);
+        /* Keys < 2^15: the signed pack keeps them; two at a time would
+         * need a second vector, so the low half of one store is used. */
+        _mm_storel_epi64((__m128i *)(out + x), _mm_packs_epi32(k, k));
     }
 #endif
     for (; x < len; x++) {
@@ -401,43 +417,36 @@ static void row_keys(const fh_segmenter *s, size_t a0, long off, int len, uint32
             float dd = V[x] != V[x + off] ? s->pen : D[x] - D[x + off];
             q += dd * dd;
         }
-        out[x] = key_of_q(q);
+        out[x] = (uint16_t)key_of_q(q);
     }
 }
 
-#define PREFETCH 16
+/* The merge prefetches the labels of the edges PREFETCH ahead and, with
+ * those labels by then in cache, the roots' records PREFETCH2 ahead. */
+#define PREFETCH  16
+#define PREFETCH2 8
 
-/* Path halving: every other node on the way points to its grandparent.
- * The first step is branch-free (q is x itself when x is a root), so a
- * root and a child of a root, the two common cases, take the same
- * branch. */
-static inline int32_t find_root(int32_t *uf, int32_t x)
-{
-    const int32_t p = uf[x];
-    const int32_t q = p < 0 ? x : p;
-    int32_t g = uf[q];
-    if (g < 0) return q;
-    for (;;) {
-        uf[x] = g;
-        x = g;
-        const int32_t p2 = uf[x];
-        if (p2 < 0) return x;
-        g = uf[p2];
-        if (g < 0) return p2;
-    }
-}
-
-/* Union by size of roots a != b; returns the new root (its word is left to
- * the caller). */
+/* Union by size with relabelling (quick-find): the smaller component's
+ * members take the larger's root; returns the root. */
 static inline int32_t join(fh_segmenter *s, int32_t a, int32_t b)
 {
-    if (s->size[a] < s->size[b]) { /* a is the larger */
+    fh_comp *c = s->comp;
+    int32_t *lab = s->lab;
+    if (c[a].size < c[b].size) {
         int32_t t = a;
         a = b;
         b = t;
     }
-    s->size[a] += s->size[b];
-    s->uf[b] = a;
+    int32_t *nxt = s->nxt;
+    int32_t i = b;
+    do {
+        lab[i] = a;
+        i = nxt[i];
+    } while (i != b);
+    const int32_t t = nxt[a];
+    nxt[a] = nxt[b];
+    nxt[b] = t;
+    c[a].size += c[b].size;
     return a;
 }
 
@@ -454,6 +463,113 @@ static inline int32_t join(fh_segmenter *s, int32_t a, int32_t b)
             body                                                                               \
         }
 
+/* Appends edge code to bucket b. A bucket is a chain of blocks of BLOCK
+ * edges (pixel << 4 | direction) taken in order from the pool, so it keeps
+ * the order of arrival. wp[b] is the pool index of bucket b's next free
+ * slot, 0 before its first block (block 0 is never used); a multiple of
+ * BLOCK means its block is full. */
+static inline void bucket_push(fh_segmenter *s, uint32_t b, uint32_t code)
+{
+    uint32_t at = s->wp[b];
+    if ((at & (BLOCK - 1)) == 0) {
+        if (at) s->next_blk[at / BLOCK - 1] = s->free_blk;
+        else s->head[b] = s->free_blk;
+        at = s->free_blk++ * BLOCK;
+    }
+    s->pool[at] = code;
+    s->wp[b] = at + 1;
+}
+
+/* Which of the (up to 8) edges from x on go into the buckets of this
+ * stage: key in [lo, hi) and, after the first stage (filter), ends in two
+ * components. Bit i of the result is edge x + i. */
+static inline unsigned select8(const uint16_t *key, const int32_t *la, const int32_t *lb, int left,
+                               unsigned lo, unsigned hi, int filter)
+{
+#if defined(__SSE2__)
+    if (left >= 8) {
+        const __m128i k = _mm_loadu_si128((const __m128i *)key);
+        /* Keys < 2^15, so the signed compares order them. */
+        __m128i in = _mm_and_si128(_mm_cmpgt_epi16(k, _mm_set1_epi16((short)(lo - 1))),
+                                   _mm_cmplt_epi16(k, _mm_set1_epi16((short)(hi > 32767 ? 32767 : hi))));
+        if (filter) {
+            const __m128i s0 = _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)la),
+                                               _mm_loadu_si128((const __m128i *)lb));
+            const __m128i s1 = _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)(la + 4)),
+                                               _mm_loadu_si128((const __m128i *)(lb + 4)));
+            in = _mm_andnot_si128(_mm_packs_epi32(s0, s1), in);
+        }
+        return (unsigned)_mm_movemask_epi8(_mm_packs_epi16(in, _mm_setzero_si128()));
+    }
+#endif
+    unsigned m = 0;
+    const int c = left < 8 ? left : 8;
+    for (int i = 0; i < c; i++)
+        m |= (unsigned)(key[i] >= lo && key[i] < hi && !(filter && la[i] == lb[i])) << i;
+    return m;
+}
+
+/* Step 4 for the buckets of keys lo .. hi - 1, in order; returns 1 once a
+ * weight passes the largest threshold given out (*tmax): no later edge
+ * can merge. */
+static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float *tmax_io)
+{
+    const uint32_t *pool = s->pool, *wp = s->wp, *head = s->head, *next_blk = s->next_blk;
+    int32_t *lab = s->lab;
+    fh_comp *cp = s->comp;
+    float tmax = *tmax_io;
+    for (unsigned b = lo; b < hi; b++) {
+        if (!wp[b]) continue;
+        const float wt = s->wq[b];
+        if (wt > tmax) { *tmax_io = tmax; return 1; }
+        const uint32_t last = (wp[b] - 1) / BLOCK;
+        const int last_fill = (int)((wp[b] - 1) % BLOCK + 1);
+        for (uint32_t blk = head[b];; blk = next_blk[blk]) {
+            const uint32_t *e = pool + (size_t)blk * BLOCK;
+            const int m = blk == last ? last_fill : (int)BLOCK;
+            /* The edges PREFETCH ahead may be in the next block (en, mn). */
+            const uint32_t nxt = blk == last ? blk : next_blk[blk];
+            const uint32_t *en = pool + (size_t)nxt * BLOCK;
+            const int mn = blk == last ? 0 : nxt == last ? last_fill : (int)BLOCK;
+            /* First the edges already inside one component are dropped,
+             * branch-free (they stay inside: components only grow); the
+             * rest is mostly joins and rejections, which predict well. */
+            uint32_t *keep = s->keep;
+            int nk = 0;
+            for (int j = 0; j < m; j++) {
+                const int ja = j + PREFETCH;
+                if (ja < m || ja - m < mn) {
+                    const uint32_t q = ja < m ? e[ja] : en[ja - m];
+                    __builtin_prefetch(&lab[q >> 4]);
+                    __builtin_prefetch(&lab[(long)(q >> 4) + s->off[q & 15u]]);
+                }
+                const uint32_t c = e[j];
+                const int32_t a = (int32_t)(c >> 4);
+                keep[nk] = c;
+                nk += lab[a] != lab[a + s->off[c & 15u]];
+            }
+            for (int j = 0; j < nk; j++) {
+                if (j + PREFETCH2 < nk) {
+                    const uint32_t q = keep[j + PREFETCH2];
+                    __builtin_prefetch(&cp[lab[q >> 4]]);
+                    __builtin_prefetch(&cp[lab[(long)(q >> 4) + s->off[q & 15u]]]);
+                }
+                const uint32_t c = keep[j];
+                const int32_t a = (int32_t)(c >> 4);
+                const int32_t ra = lab[a], rb = lab[a + s->off[c & 15u]];
+                if (ra == rb || wt > cp[ra].thr || wt > cp[rb].thr) continue;
+                const int32_t r = join(s, ra, rb);
+                const float t = wt + kk / (float)cp[r].size;
+                cp[r].thr = t;
+                if (t > tmax) tmax = t;
+            }
+            if (blk == last) break;
+        }
+    }
+    *tmax_io = tmax;
+    return 0;
+}
+
 int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32_t *labels,
                fh_stats *stats)
 {
@@ -465,91 +581,101 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
 
     build_planes(s, rgb, depth_mm);
 
-    /* Steps 2 and 3: the keys, a row and a direction at a time (so they
-     * vectorise), and straight into their buckets: one pass. A bucket is a
-     * chain of blocks of BLOCK edges (pixel << 4 | direction) taken in
-     * order from the pool, so it keeps the generation order. wp[b] is the
-     * pool index of bucket b's next free slot, 0 before its first block
-     * (block 0 is never used); a multiple of BLOCK means its block is
-     * full. */
-    uint32_t *pool = s->pool, *wp = s->wp, *head = s->head, *next_blk = s->next_blk;
-    memset(wp, 0, N_KEYS * sizeof *wp);
-    uint32_t free_blk = 1;
+    /* Step 2: the keys, a row and a direction at a time (so they
+     * vectorise), counted per key: the mean weight for auto k and the
+     * stage bounds. */
+    const int nst = s->ndir > 2 ? FH_STAGES : 1;
+    uint32_t *count = s->count;
+    memset(count, 0, N_KEYS * sizeof *count);
+    memset(s->wp, 0, N_KEYS * sizeof *s->wp);
+    s->free_blk = 1;
     size_t ne = 0;
     FOR_EACH_RUN(s, {
-        row_keys(s, a0, s->off[k], len, s->krow);
-        const uint32_t code0 = (uint32_t)(a0 << 4) | (uint32_t)k;
-        for (int i = 0; i < len; i++) {
-            const uint32_t b = s->krow[i];
-            uint32_t at = wp[b];
-            if ((at & (BLOCK - 1)) == 0) {
-                if (at) next_blk[at / BLOCK - 1] = free_blk;
-                else head[b] = free_blk;
-                at = free_blk++ * BLOCK;
-            }
-            pool[at] = code0 + ((uint32_t)i << 4);
-            wp[b] = at + 1;
+        uint16_t *kr = s->keys + (nst > 1 ? ne : 0);
+        row_keys(s, a0, s->off[k], len, kr);
+        for (int i = 0; i < len; i++) count[kr[i]]++;
+        if (nst == 1) {   /* one stage: bucket now, nothing to filter */
+            const uint32_t code0 = (uint32_t)(a0 << 4) | (uint32_t)k;
+            for (int i = 0; i < len; i++) bucket_push(s, kr[i], code0 + ((uint32_t)i << 4));
         }
         ne += (size_t)len;
     })
-
-    /* The mean (quantised) weight, for auto k. */
     double wsum = 0;
-    for (unsigned b = 0; b < N_KEYS; b++) {
-        if (!wp[b]) continue;
-        size_t count = 0;
-        for (uint32_t blk = head[b]; blk != (wp[b] - 1) / BLOCK; blk = next_blk[blk]) count += BLOCK;
-        count += (wp[b] - 1) % BLOCK + 1;
-        wsum += (double)count * s->wq[b];
-    }
-
-    /* Step 4: merge, a bucket (one quantised weight) at a time. */
+    for (unsigned b = 0; b < N_KEYS; b++)
+        if (count[b]) wsum += (double)count[b] * s->wq[b];
     const double mean = ne ? wsum / (double)ne : 0.0;
     const float kk = (float)(p->k > 0 ? p->k : p->k_auto_factor * mean);
-    int32_t *uf = s->uf;
-    const int32_t kword = root_word(kk);
+
+    int32_t *lab = s->lab;
+    fh_comp *cp = s->comp;
     for (size_t i = 0; i < n; i++) {
-        uf[i] = kword;
-        s->size[i] = 1;
+        lab[i] = (int32_t)i;
+        cp[i].thr = kk;
+        cp[i].size = 1;
+        s->nxt[i] = (int32_t)i;
     }
-    /* No threshold ever exceeds tmax (the largest assigned), so once the
-     * weight is above it no later edge can merge. */
+
+    /* Steps 3 and 4 in stages of increasing weight (Filter-Kruskal): a
+     * stage buckets only its keys' edges whose ends are not yet in one
+     * component (an edge that is inside one when its turn comes does
+     * nothing, and components only grow, so dropping it early is exact),
+     * then merges them. Most heavier edges lie inside the components the
+     * lighter ones built: they are tested once in generation order, where
+     * lab[] is cache-friendly, instead of being sorted and visited at
+     * random. */
     float tmax = kk;
-    for (unsigned b = 0; b < N_KEYS; b++) {
-        if (!wp[b]) continue;
-        const float wt = s->wq[b];
-        if (wt > tmax) break;
-        const uint32_t last = (wp[b] - 1) / BLOCK;
-        const int last_fill = (int)((wp[b] - 1) % BLOCK + 1);
-        for (uint32_t blk = head[b];; blk = next_blk[blk]) {
-            const uint32_t *e = pool + (size_t)blk * BLOCK;
-            const int m = blk == last ? last_fill : (int)BLOCK;
-            /* The edge PREFETCH ahead may be in the next block (en, mn). */
-            const uint32_t nxt = blk == last ? blk : next_blk[blk];
-            const uint32_t *en = pool + (size_t)nxt * BLOCK;
-            const int mn = blk == last ? 0 : nxt == last ? last_fill : (int)BLOCK;
-            for (int j = 0; j < m; j++) {
-                const int ja = j + PREFETCH;
-                if (ja < m || ja - m < mn) {
-                    const uint32_t q = ja < m ? e[ja] : en[ja - m];
-                    __builtin_prefetch(&uf[q >> 4]);
-                    __builtin_prefetch(&uf[(long)(q >> 4) + s->off[q & 15u]]);
-                }
-                const uint32_t c = e[j];
-                const int32_t a = (int32_t)(c >> 4);
-                const int32_t ra = find_root(uf, a), rb = find_root(uf, (int32_t)(a + s->off[c & 15u]));
-                if (ra == rb || wt > root_thr(uf[ra]) || wt > root_thr(uf[rb])) continue;
-                const int32_t r = join(s, ra, rb);
-                const float t = wt + kk / (float)s->size[r];
-                uf[r] = root_word(t);
-                if (t > tmax) tmax = t;
+    unsigned lo = 0;
+    size_t cum = 0;
+    /* Once a weight passes tmax nothing merges any more; the small
+     * components' pass still wants the rest of the edges, bucketed in one
+     * last (filtered) pass. */
+    const int want_rest = p->small == FH_SMALL_MERGE && p->min_size > 1;
+    int done = 0;
+    for (int stage = 0; stage < nst && lo < N_KEYS; stage++) {
+        unsigned hi = lo;
+        const size_t goal = stage == nst - 1 ? ne : ne * (size_t)(stage + 1) / (size_t)nst;
+        while (hi < N_KEYS && (cum < goal || hi == lo)) cum += count[hi++];
+        unsigned first = lo;
+        while (first < hi && !count[first]) first++;
+        if (first == hi) { lo = hi; continue; }
+        if (!done && s->wq[first] > tmax) done = 1;
+        if (done && !want_rest) break;
+        if (done) hi = N_KEYS;
+        size_t at_key = 0;
+        if (nst > 1)
+        FOR_EACH_RUN(s, {
+            const uint16_t *kr = s->keys + at_key;
+            at_key += (size_t)len;
+            const uint32_t code0 = (uint32_t)(a0 << 4) | (uint32_t)k;
+            const int32_t *la = lab + a0;
+            const int32_t *lb = lab + (long)a0 + s->off[k];
+            /* Branch-free compaction of the chosen edges' indices (8 at
+             * a time through a table of bit positions), then one loop
+             * over them: no misprediction per chosen edge. */
+            uint16_t *idx = s->idx;
+            int cnt = 0;
+            for (int x = 0; x < len; x += 8) {
+                const unsigned sel = select8(kr + x, la + x, lb + x, len - x, lo, hi, stage > 0);
+#if defined(__SSE2__)
+                const __m128i pos = _mm_load_si128((const __m128i *)s->lut_pos[sel]);
+                _mm_storeu_si128((__m128i *)(idx + cnt), _mm_add_epi16(pos, _mm_set1_epi16((short)x)));
+#else
+                for (int j = 0; j < 8; j++) idx[cnt + j] = (uint16_t)(x + s->lut_pos[sel][j]);
+#endif
+                cnt += s->lut_cnt[sel];
             }
-            if (blk == last) break;
-        }
+            for (int j = 0; j < cnt; j++) {
+                const int i = idx[j];
+                bucket_push(s, kr[i], code0 + ((uint32_t)i << 4));
+            }
+        })
+        if (!done) done = merge_keys(s, lo, hi, kk, &tmax);
+        lo = hi;
     }
 
     /* Step 5: small components, then labels. */
     if (p->small == FH_SMALL_MERGE && p->min_size > 1) {
+        const uint32_t *pool = s->pool, *wp = s->wp, *head = s->head, *next_blk = s->next_blk;
         for (unsigned b = 0; b < N_KEYS; b++) {
             if (!wp[b]) continue;
             const uint32_t last = (wp[b] - 1) / BLOCK;
@@ -558,8 +684,8 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
                 const int m = blk == last ? (int)((wp[b] - 1) % BLOCK + 1) : (int)BLOCK;
                 for (int j = 0; j < m; j++) {
                     const int32_t a = (int32_t)(e[j] >> 4);
-                    const int32_t ra = find_root(uf, a), rb = find_root(uf, (int32_t)(a + s->off[e[j] & 15u]));
-                    if (ra != rb && (s->size[ra] < p->min_size || s->size[rb] < p->min_size))
+                    const int32_t ra = lab[a], rb = lab[a + s->off[e[j] & 15u]];
+                    if (ra != rb && (cp[ra].size < p->min_size || cp[rb].size < p->min_size))
                         join(s, ra, rb);
                 }
                 if (blk == last) break;
@@ -571,8 +697,8 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
     int ignored = 0;
     memset(s->map, 0xff, n * sizeof(int32_t));
     for (size_t i = 0; i < n; i++) {
-        const int32_t r = find_root(uf, (int32_t)i);
-        if (p->small == FH_SMALL_IGNORE && s->size[r] < p->min_size) {
+        const int32_t r = lab[i];
+        if (p->small == FH_SMALL_IGNORE && cp[r].size < p->min_size) {
             out[i] = 0;
             ignored++;
             continue;
