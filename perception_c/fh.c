@@ -438,14 +438,21 @@ static inline int32_t join(fh_segmenter *s, int32_t a, int32_t b)
         b = t;
     }
     int32_t *nxt = s->nxt;
-    int32_t i = b;
-    do {
-        lab[i] = a;
-        i = nxt[i];
-    } while (i != b);
-    const int32_t t = nxt[a];
-    nxt[a] = nxt[b];
-    nxt[b] = t;
+    if (c[b].size == 1) {
+        /* Most joins take in a single pixel: its list is itself, no walk. */
+        lab[b] = a;
+        nxt[b] = nxt[a];
+        nxt[a] = b;
+    } else {
+        int32_t i = b;
+        do {
+            lab[i] = a;
+            i = nxt[i];
+        } while (i != b);
+        const int32_t t = nxt[a];
+        nxt[a] = nxt[b];
+        nxt[b] = t;
+    }
     c[a].size += c[b].size;
     return a;
 }
