@@ -23,15 +23,6 @@
 #include "protocol/wire.h"
 #include "protocol/wire_link.h"
 
-/* Exit codes of the grasp stages (status.h reserves 11..19 for them). */
-enum {
-    GRASP_EXIT_EMPTY_CLOUD = 11,   /* nothing left of the target after the filters */
-    GRASP_EXIT_NO_GRASP    = 12,   /* every candidate was rejected */
-    GRASP_EXIT_LINK        = 13,   /* --send: no connection, timeout, dropped */
-    GRASP_EXIT_NACK        = 14,   /* --send: the controller refused the PICK */
-    GRASP_EXIT_PICK_FAILED = 15    /* --send: RESULT other than PICKED_BINNED */
-};
-
 #define MAX_FORBID 32
 #define MAX_ARGS 256
 
@@ -267,7 +258,7 @@ static int send_pick(const char *hostport, const grasp_result *r, const grasp_pa
     char err[256];
     if (wire_link_connect(&l, host, (int)port, err, sizeof err) != LINK_OK) {
         snprintf(note, note_len, "send: %s", err);
-        return GRASP_EXIT_LINK;
+        return PNC_E_LINK;
     }
     wire_msg cmd, reply, result;
     pick_command_from_grasp(r, gp, 0, &cmd);
@@ -275,22 +266,22 @@ static int send_pick(const char *hostport, const grasp_result *r, const grasp_pa
     link_status ls = wire_link_command(&l, &cmd, &reply);
     if (ls == LINK_NACKED) {
         snprintf(note, note_len, "NACK %s", wire_status_name(reply.u.nack.reason));
-        rc = GRASP_EXIT_NACK;
+        rc = PNC_E_NACK;
     } else if (ls != LINK_OK) {
         snprintf(note, note_len, "send: no answer to PICK (%s)", ls == LINK_TIMEOUT ? "timeout" : "connection lost");
-        rc = GRASP_EXIT_LINK;
+        rc = PNC_E_LINK;
     } else {
         if (!quiet) printf("ack=%u\n", reply.u.ack.ref_seq);
         ls = wire_link_wait_result(&l, cmd.seq, &result);
         if (ls != LINK_OK) {
             snprintf(note, note_len, "ACK, then no RESULT (%s)", ls == LINK_TIMEOUT ? "timeout" : "connection lost");
-            rc = GRASP_EXIT_LINK;
+            rc = PNC_E_LINK;
         } else {
             snprintf(note, note_len, "ACK, RESULT %s contact_mm=%.1f,%.1f,%.1f",
                      wire_outcome_name(result.u.result.outcome), result.u.result.contact_mm[0],
                      result.u.result.contact_mm[1], result.u.result.contact_mm[2]);
             if (result.u.result.outcome != WIRE_OUT_PICKED_BINNED)
-                rc = GRASP_EXIT_PICK_FAILED;
+                rc = PNC_E_PICK_FAILED;
         }
     }
     wire_link_close(&l);
@@ -393,8 +384,8 @@ int cmd_grasp(int argc, char **argv)
     switch (gs) {
     case GRASP_OK: rc = send_rc; break;
     case GRASP_ERR_CALIBRATION: rc = PNC_E_CONFIG; break;
-    case GRASP_ERR_EMPTY: rc = GRASP_EXIT_EMPTY_CLOUD; break;
-    case GRASP_ERR_NO_GRASP: rc = GRASP_EXIT_NO_GRASP; break;
+    case GRASP_ERR_EMPTY: rc = PNC_E_EMPTY_CLOUD; break;
+    case GRASP_ERR_NO_GRASP: rc = PNC_E_NO_GRASP; break;
     default: rc = PNC_E_INTERNAL; break;
     }
     if (gs != GRASP_OK)

@@ -29,7 +29,7 @@ static void usage(FILE *out)
     cli_print_common_help(out);
     fputs("exit codes of run, beyond the common ones:\n"
           "  20  a confirmed command did not succeed (NACK, no grasp, pick failed)\n"
-          "  21  the controller could not be reached\n", out);
+          "  21  a command was dropped: the controller could not be reached for [run] link_wait_s\n", out);
     cli_print_exit_codes(out);
 }
 
@@ -116,7 +116,7 @@ int cmd_run(int argc, char **argv)
     run_summary sum;
     rc = run_loop_run(src, &o.params, &ro, &sum, err, sizeof err);
     frame_source_destroy(src);
-    if (rc && rc != RUN_EXIT_COMMAND_FAILED) fprintf(stderr, "pnc-perceive: %s\n", err);
+    if (rc && rc != PNC_E_COMMAND_FAILED && rc != PNC_E_NO_CONTROLLER) fprintf(stderr, "pnc-perceive: %s\n", err);
     printf("frames=%d\ncommands=%d\nsucceeded=%d\nrejected=%d\nattempts=%d\n", sum.frames,
            sum.commands, sum.succeeded, sum.rejected, sum.attempts);
     if (sum.first_latency_ms >= 0) printf("gesture_to_ack_ms=%.1f\n", sum.first_latency_ms);

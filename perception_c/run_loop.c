@@ -35,6 +35,7 @@ typedef struct {
     int                have_table;
     float              table_robot[4];/* last supporting plane seen, robot frame */
     long long          last_connect_try_ms;
+    int                unreachable;   /* a command was dropped: no controller */
 } run_ctx;
 
 #define EV(c, ...) do { fprintf((c)->o->log, "[%7.2f s] ", (c)->t_s); \
@@ -103,6 +104,7 @@ static int command(run_ctx *c, wire_msg *cmd, wire_msg *result, double confirm_m
     for (int tries = 0; tries < 2; tries++) {
         if (!ensure_link(c, c->p->run.link_wait_s)) {
             EV(c, "controller: unreachable for %.0f s; command dropped", c->p->run.link_wait_s);
+            c->unreachable = 1;
             return 0;
         }
         wire_msg reply;
@@ -536,7 +538,7 @@ int run_loop_run(frame_source *src, const pnc_params *p, const run_options *o, r
         sum->succeeded += ok;
         failed += !ok;
     }
-    rc = failed ? RUN_EXIT_COMMAND_FAILED : 0;
+    rc = !failed ? 0 : c.unreachable ? PNC_E_NO_CONTROLLER : PNC_E_COMMAND_FAILED;
 done:
     wire_link_close(&c.link);
     telemetry_destroy(c.tel);

@@ -21,12 +21,6 @@
 #include "perception_c/frame_source.h"
 #include "perception_c/params.h"
 
-/* Exit codes of `pnc-perceive run` beyond status.h's. */
-enum {
-    RUN_EXIT_COMMAND_FAILED = 20,  /* a confirmed command did not end in success */
-    RUN_EXIT_NO_CONTROLLER  = 21   /* the controller could not be reached for a command */
-};
-
 typedef struct {
     const char *controller_host;
     int         controller_port;
@@ -48,7 +42,7 @@ typedef struct {
 } run_summary;
 
 /* Runs the source to its end. Returns 0 when every confirmed command
- * succeeded, RUN_EXIT_* or a pnc_status otherwise; *sum is filled either way. */
+ * succeeded, PNC_E_COMMAND_FAILED, PNC_E_NO_CONTROLLER or a pnc_status otherwise; *sum is filled either way. */
 int run_loop_run(frame_source *src, const pnc_params *p, const run_options *o, run_summary *sum,
                  char *err, size_t err_len);
 

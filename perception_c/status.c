@@ -15,6 +15,13 @@ const char *pnc_status_name(int status)
     case PNC_E_NO_ARM:     return "arm not tracked";
     case PNC_E_NO_HIT:     return "ray hits nothing";
     case PNC_E_BACKGROUND: return "ray hits only background";
+    case PNC_E_EMPTY_CLOUD: return "empty target cloud";
+    case PNC_E_NO_GRASP:   return "no grasp";
+    case PNC_E_LINK:       return "controller link failed";
+    case PNC_E_NACK:       return "command refused";
+    case PNC_E_PICK_FAILED: return "pick failed";
+    case PNC_E_COMMAND_FAILED: return "command failed";
+    case PNC_E_NO_CONTROLLER: return "no controller";
     default:               return "error";
     }
 }

@@ -7,8 +7,8 @@
  * of failure apart. The list is documented in docs/perception.md and in
  * `pnc-perceive --help`; keep the three in step.
  *
- * Codes 3..10 belong to frames, segmentation and targets (issue 3);
- * 11..19 are reserved for the cloud/grasp/pose stages (issue 5).
+ * Codes 3..10 belong to frames, segmentation and targets, 11..19 to the
+ * cloud, grasp and pose stages and `grasp --send`, 20..29 to `run`.
  */
 #ifndef PNC_STATUS_H
 #define PNC_STATUS_H
@@ -24,8 +24,14 @@ enum pnc_status {
     PNC_E_NO_BODY    = 7,  /* no body in the skeleton frame */
     PNC_E_NO_ARM     = 8,  /* the pointing joints are not tracked */
     PNC_E_NO_HIT     = 9,  /* the ray / pixel hits no usable point */
-    PNC_E_BACKGROUND = 10  /* the ray / pixel hits only segment 0 or the table */
-    /* 11..19: reserved for perception_c grasp stages (issue 5). */
+    PNC_E_BACKGROUND = 10, /* the ray / pixel hits only segment 0 or the table */
+    PNC_E_EMPTY_CLOUD = 11,  /* nothing left of the target after the cloud filters */
+    PNC_E_NO_GRASP    = 12,  /* every grasp candidate was rejected */
+    PNC_E_LINK        = 13,  /* grasp --send: no connection, timeout, connection lost */
+    PNC_E_NACK        = 14,  /* grasp --send: the controller refused the PICK */
+    PNC_E_PICK_FAILED = 15,  /* grasp --send: a RESULT other than PICKED_BINNED */
+    PNC_E_COMMAND_FAILED = 20, /* run: a confirmed command did not end in success */
+    PNC_E_NO_CONTROLLER  = 21  /* run: the controller could not be reached for a command */
 };
 
 /* Short name of a status for messages ("missing file", ...). */

@@ -13,7 +13,9 @@ sequence's rendering).
 usage: cell.py --scene FILE --out DIR [--step TARGET[:HAND[:AIM]]]...
                [--frames N] [--seed N] [--pace F] [--bounce-controller]
                [--sweep X,Y,Z] [--expect-binned ID,...] [--expect-placed ID] [--expect-no-command]
-               [--expect-retry]
+               [--expect-retry] [--no-controller]
+With --no-controller nothing listens on the controller's port and the
+run must end with exit code 21 after [run] link_wait_s (1 s here).
 Exit status: 0 when every expectation holds, 1 when one does not, 2 on a
 usage or set-up error (a tool missing, a process that would not start).
 """
@@ -132,6 +134,8 @@ def main():
     ap.add_argument("--expect-placed", type=int, default=0)
     ap.add_argument("--expect-no-command", action="store_true")
     ap.add_argument("--expect-retry", action="store_true")
+    ap.add_argument("--no-controller", action="store_true",
+                    help="start no controller; expect exit code 21 and no motion")
     ap.add_argument("--summary", action="store_true", help="print the demo's summary")
     a = ap.parse_args()
 
@@ -171,11 +175,16 @@ def main():
     port = free_port()
     trace = os.path.join(a.out, "trace.jsonl")
     vc_log = os.path.join(a.out, "pnc-vc.log")
-    vc = start_vc(a.scene, port, trace, vc_log)
+    vc = None if a.no_controller else start_vc(a.scene, port, trace, vc_log)
     lcm = os.path.join(os.path.abspath(a.out), "telemetry.lcmlog")
     cmd = [os.path.join(BIN, "pnc-perceive"), "run", "--controller", "127.0.0.1:%d" % port,
            "--lcm-url", "file://%s?mode=w" % lcm, "--out", a.out,
            "--pace", str(1 if a.bounce_controller else a.pace)]
+    if a.no_controller:
+        params = os.path.join(a.out, "no_controller.ini")
+        with open(params, "w") as f:
+            f.write("[run]\nlink_wait_s = 1\nreconnect_s = 0.2\n")
+        cmd += ["--params", params]
     for seq in seqs:
         cmd += ["--source", seq]
     try:
@@ -189,8 +198,11 @@ def main():
         text, _ = perceive.communicate(timeout=900)
         sys.stdout.write(text)
         failed_run = perceive.returncode not in (0, 20)
+        if a.no_controller:
+            failed_run = perceive.returncode != 21
     finally:
-        stop_vc(vc)
+        if vc:
+            stop_vc(vc)
 
     events = read_trace(trace) + read_trace(trace + ".2")
     landed = [e for e in events if e.get("ev") == "landed"]
@@ -217,6 +229,12 @@ def main():
             problems.append("expected the gesture to be rejected and no command sent")
         if any(e.get("ev") in ("attach", "landed") for e in events):
             problems.append("the robot picked something")
+    if a.no_controller:
+        if "unreachable" not in text:
+            problems.append("expected the command to be dropped as unreachable")
+        if a.no_controller and failed_run:
+            problems[:] = [x for x in problems if x != "pnc-perceive run failed"]
+            problems.append("expected exit code 21, got %d" % perceive.returncode)
     if a.expect_retry and "retry 1 of" not in text:
         problems.append("expected a retry after a failed first grasp")
 
