@@ -107,8 +107,7 @@ int main(void)
     pipeline *pl = pipeline_create(&params);
     grasp_ctx *g = grasp_ctx_create(W * H);
     float (*raw)[3] = malloc((size_t)W * H * sizeof *raw), (*ext)[3] = malloc((size_t)W * H * sizeof *ext);
-    uint8_t *gray = malloc((size_t)W * H);
-    if (!pl || !g || !raw || !ext || !gray) {
+    if (!pl || !g || !raw || !ext) {
         fprintf(stderr, "bench_grasp: out of memory\n");
         return 1;
     }
@@ -132,16 +131,14 @@ int main(void)
         double t1 = pnc_now_ms();
         for (size_t i = 0; i < t.n_raw; i++)
             memcpy(raw[i], t.p_raw[i].xyz, sizeof raw[i]);
-        for (size_t i = 0; i < t.n_extended; i++) {
+        for (size_t i = 0; i < t.n_extended; i++)
             memcpy(ext[i], t.p_extended[i].xyz, sizeof ext[i]);
-            const uint8_t *c3 = f->rgb + 3 * ((size_t)t.p_extended[i].v * W + t.p_extended[i].u);
-            gray[i] = (uint8_t)((c3[0] + c3[1] + c3[2]) / 3);
-        }
+        grasp_image im = { f->rgb, f->width, f->height, f->cam.fx, f->cam.fy, f->cam.cx, f->cam.cy };
         rigid3 T;
         memcpy(T.R, f->T_robot_cam.R, sizeof T.R);
         memcpy(T.t, f->T_robot_cam.t, sizeof T.t);
         grasp_input in = { (const float (*)[3])raw, (int)t.n_raw, (const float (*)[3])ext,
-                           (int)t.n_extended, NULL, 0, NULL, 0, 0, gray };
+                           (int)t.n_extended, NULL, 0, NULL, 0, 0, &im };
         if (grasp_run(g, &params.grasp, &T, &in, &r) != GRASP_OK) {
             fprintf(stderr, "bench_grasp: %s\n", r.err);
             return 1;
@@ -175,7 +172,6 @@ int main(void)
     }
     free(raw);
     free(ext);
-    free(gray);
     grasp_ctx_destroy(g);
     pipeline_destroy(pl);
     frame_destroy(f);

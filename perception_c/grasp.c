@@ -6,6 +6,7 @@
 #include "perception_c/normals.h"
 #include "perception_c/pose.h"
 #include "perception_c/seal.h"
+#include "perception_c/seam.h"
 #include "perception_c/voxel_index.h"
 
 #include <math.h>
@@ -30,7 +31,7 @@ struct grasp_ctx {
     float        (*obst_pts)[3];
     float         *score;
     int           *count;
-    uint8_t       *gray;      /* intensity of each final point (ext_gray) */
+    seam_map       seam;      /* line pixels of the target's pixel box, once per frame */
     float         *cell_area; /* d(1st) x d(3rd nearest): the surface each point stands for */
     int           *nbr;       /* cap * NORMALS_K_MAX */
     keyed         *order;
@@ -65,6 +66,17 @@ int grasp_params_check(const grasp_params *p, char *err, size_t err_len)
           "suction.centre must be centroid or bbox");
     CHECK(s->centre_horizontal == 0 || s->centre_horizontal == 1, "suction.centre_horizontal must be 0 or 1");
     CHECK(s->seal_spread_max_m >= 0.0 && s->seal_spread_max_m < 0.1, "suction.seal_spread_max_m must be in [0, 0.1)");
+    CHECK(s->seal_press_m >= 0.0 && s->seal_press_m < 0.05, "suction.seal_press_m must be in [0, 0.05)");
+    CHECK(s->seal_prefer_m >= 0.0 && s->seal_prefer_m <= 0.1, "suction.seal_prefer_m must be in [0, 0.1]");
+    CHECK(s->seal_prefer_max >= 1, "suction.seal_prefer_max must be >= 1");
+    CHECK(s->seal_prefer_gain_m >= 0.0 && s->seal_prefer_gain_m < 0.05, "suction.seal_prefer_gain_m must be in [0, 0.05)");
+    CHECK(s->seam_check == 0 || s->seam_check == 1, "suction.seam_check must be 0 or 1");
+    CHECK(s->seam_rel_margin >= 0.0 && s->seam_rel_margin <= 1.0, "suction.seam_rel_margin must be in [0, 1]");
+    CHECK(s->seam_abs_margin >= 0.0 && s->seam_abs_margin <= 255.0, "suction.seam_abs_margin must be in [0, 255]");
+    CHECK(s->seam_max_width_px >= 1 && s->seam_max_width_px <= 3, "suction.seam_max_width_px must be in [1, 3]");
+    CHECK(s->seam_min_len_px >= 1, "suction.seam_min_len_px must be >= 1");
+    CHECK(s->seam_gap_px >= 0 && s->seam_gap_px <= 3, "suction.seam_gap_px must be in [0, 3]");
+    CHECK(s->seam_band_m >= 0.0 && s->seam_band_m < 0.05, "suction.seam_band_m must be in [0, 0.05)");
     CHECK(s->max_candidates >= 1, "suction.max_candidates must be >= 1");
     CHECK(s->approach_m > 0.0f && s->approach_m <= 0.3f, "suction.approach_m must be in (0, 0.3]");
     CHECK(s->seal_sectors >= 1 && s->seal_sectors <= SEAL_SECTORS_MAX, "suction.seal_sectors must be in [1, %d]", SEAL_SECTORS_MAX);
@@ -101,7 +113,7 @@ const char *grasp_seal_name(int s)
 const char *grasp_stage_name(int s)
 {
     static const char *names[GRASP_STAGE_COUNT] = { "two_cloud", "sor", "uniform", "transform",
-                                                    "normals", "score", "select" };
+                                                    "normals", "score", "seam", "select" };
     return (s >= 0 && s < GRASP_STAGE_COUNT) ? names[s] : "?";
 }
 
@@ -129,13 +141,13 @@ grasp_ctx *grasp_ctx_create(int max_points)
     g->obst_pts = malloc(2 * n * sizeof *g->obst_pts);
     g->score = malloc(n * sizeof *g->score);
     g->count = malloc(n * sizeof *g->count);
-    g->gray = malloc(n);
+    int seam_rc = seam_map_init(&g->seam, max_points);
     g->cell_area = malloc(n * sizeof *g->cell_area);
     g->nbr = malloc(n * NORMALS_K_MAX * sizeof *g->nbr);
     g->order = malloc(n * sizeof *g->order);
     if (!g->cf || !g->vi || !g->obst || !g->keep1 || !g->keep2 || !g->keep3 || !g->src || !g->a ||
         !g->b || !g->cloud || !g->nraw || !g->nrm || !g->obst_pts || !g->score || !g->count ||
-        !g->nbr || !g->order || !g->gray || !g->cell_area) {
+        !g->nbr || !g->order || seam_rc != 0 || !g->cell_area) {
         grasp_ctx_destroy(g);
         return NULL;
     }
@@ -151,7 +163,8 @@ void grasp_ctx_destroy(grasp_ctx *g)
     voxel_index_destroy(g->obst);
     free(g->keep1); free(g->keep2); free(g->keep3); free(g->src);
     free(g->a); free(g->b); free(g->cloud); free(g->nraw); free(g->nrm);
-    free(g->obst_pts); free(g->score); free(g->count); free(g->gray); free(g->cell_area); free(g->nbr); free(g->order);
+    free(g->obst_pts); free(g->score); free(g->count); free(g->cell_area); free(g->nbr); free(g->order);
+    seam_map_free(&g->seam);
     free(g);
 }
 
@@ -288,6 +301,9 @@ typedef struct {
                                           predicted spread, -1 none: pass 2 tries it first */
     float               flattest_spread;
     int                 cur;           /* order index of the candidate being tried */
+    const seam_view    *seam;          /* the frame's line pixels, NULL: no seam test */
+    int                 scan;          /* the competition among verified spots: pass 0's
+                                          test, nothing counted or recorded */
 } select_env;
 
 /* Checks candidate point i; on success fills the pose into r and returns
@@ -301,7 +317,7 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
     grasp_result *r = e->r;
     const float *q = e->cloud[i];
     float sc = g->score[i];
-    int quiet = pass > 0;   /* the first pass recorded this candidate already */
+    int quiet = pass > 0 || e->scan;   /* the first pass recorded this candidate already */
 #define REJECT(why, value) do { if (!quiet) record(r, q, axis, sc, (why), (value)); return -1; } while (0)
     if (!quiet)
         r->n_tried++;
@@ -332,6 +348,7 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
 
     seal_report rep;
     memset(&rep, 0, sizeof rep);
+    rep.spread_m = rep.gap_m = NAN;
     int verified = GRASP_SEAL_UNCHECKED;
     if (sp->seal_check || sp->axis_from_plane) {
         /* Depth noise grows as z^2: the tolerances follow it. */
@@ -344,7 +361,7 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
                              (float)sp->seal_ring_inner, (float)sp->seal_ring_outer,
                              sp->seal_sectors, (float)sp->seal_sector_on_frac,
                              (float)sp->seal_min_expected, (float)sp->seal_min_coverage,
-                             (float)sp->seal_dark_ratio, (float)sp->seal_spread_max_m };
+                             (float)sp->seal_spread_max_m, (float)sp->seal_press_m };
         /* Local density from the spacing of the nearest neighbours (not
          * from a count in a ball, which halves at an edge and would make
          * an edge look like sparse data). */
@@ -355,7 +372,7 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
             area += g->cell_area[nb[t]];
         float density = na > 0 && area > 0.0 ? (float)(na / area)
                                               : (float)g->count[i] / ((float)M_PI * R * R);
-        seal_verdict v = seal_check(&seal, g->vi, e->cloud, e->in->ext_gray ? g->gray : NULL, q, axis,
+        seal_verdict v = seal_check(&seal, g->vi, e->cloud, sp->seal_check ? e->seam : NULL, q, axis,
                                     density, g->scratch, &rep);
         if (sp->axis_from_plane && rep.n_ring >= 6)
             memcpy(axis, rep.plane_normal, sizeof axis);
@@ -363,19 +380,29 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
                  : v == SEAL_UNKNOWN ? GRASP_SEAL_UNVERIFIED : GRASP_SEAL_FAILED;
         if (sp->seal_check) {
             if (v == SEAL_BAD && pass < 2) {
-                if (pass == 0) {
+                if (!quiet) {
                     record(r, q, axis, sc, GRASP_REJ_SEAL,
                            rep.rms_m > seal.rms_max_m ? rep.rms_m : rep.coverage);
-                    if (rep.bad_sectors == 0 && rep.rms_m <= seal.rms_max_m && isfinite(rep.spread_m) &&
-                        (e->flattest < 0 || rep.spread_m < e->flattest_spread)) {
+                    r->n_seal_why[rep.why]++;
+                    float worst = fmaxf(rep.spread_m, rep.gap_m);
+                    /* Only near the centre (seal_prefer_m beyond the first
+                     * candidate): the smallest of many noisy predictions
+                     * is biased low, and far out it is a flank. */
+                    int near = e->p->suction.seal_prefer_m <= 0.0 ||
+                               g->order[e->cur].key <= g->order[0].key + (float)e->p->suction.seal_prefer_m;
+                    if ((rep.why == SEAL_WHY_CURVED || rep.why == SEAL_WHY_GAP) && isfinite(worst) && near &&
+                        (e->flattest < 0 || worst < e->flattest_spread)) {
                         e->flattest = e->cur;
-                        e->flattest_spread = rep.spread_m;
+                        e->flattest_spread = worst;
                     }
                 }
                 return -1;
             }
             if (v == SEAL_UNKNOWN && pass == 0) {
-                record(r, q, axis, sc, GRASP_REJ_SEAL, -1.0f);   /* -1: cannot judge */
+                if (!quiet) {
+                    record(r, q, axis, sc, GRASP_REJ_SEAL, -1.0f);   /* -1: cannot judge */
+                    r->n_seal_why[rep.why]++;
+                }
                 return -1;
             }
         }
@@ -427,9 +454,92 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
     r->seal_rms_m = rep.rms_m;
     r->seal_coverage = rep.coverage;
     r->seal = sp->seal_check ? verified : GRASP_SEAL_UNCHECKED;
+    r->seal_spread_m = rep.spread_m;
+    r->seal_gap_m = rep.gap_m;
     r->centre_dist_m = centre_dist;
     r->chosen = i;
     return 0;
+}
+
+/* The frame's seam map: the target is the filtered object cloud (camera
+ * frame, before the density filters thin it), projected with the image's
+ * pinhole; its pixel box is searched for line pixels. -1: no map (no
+ * image, or a box larger than the context holds). */
+static int build_seam_map(grasp_ctx *g, const grasp_suction_params *sp, const grasp_image *im,
+                          const float (*pts)[3], int n)
+{
+    int lo[2] = { im->width, im->height }, hi[2] = { -1, -1 };
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 0; i < n; i++) {
+            const float *c = pts[i];
+            if (!(c[2] > 0.0f))
+                continue;
+            int u = (int)lround(im->fx * c[0] / c[2] + im->cx), v = (int)lround(im->fy * c[1] / c[2] + im->cy);
+            if (u < 0 || v < 0 || u >= im->width || v >= im->height)
+                continue;
+            if (pass == 1) {
+                seam_map_mark(&g->seam, u, v);
+                continue;
+            }
+            if (u < lo[0]) lo[0] = u;
+            if (v < lo[1]) lo[1] = v;
+            if (u > hi[0]) hi[0] = u;
+            if (v > hi[1]) hi[1] = v;
+        }
+        if (pass == 0 && seam_map_begin(&g->seam, lo[0], lo[1], hi[0], hi[1]) != 0)
+            return -1;
+    }
+    seam_params spp = { (float)sp->seam_rel_margin, (float)sp->seam_abs_margin, sp->seam_max_width_px,
+                        sp->seam_min_len_px, sp->seam_gap_px };
+    return seam_map_detect(&g->seam, &spp, im->rgb, im->width);
+}
+
+/* What the preference among verified spots compares: the worse of the
+ * predicted spread and gap (NAN, not fitted: never preferred). */
+static float seal_badness(const grasp_result *r)
+{
+    float b = fmaxf(r->seal_spread_m, r->seal_gap_m);
+    return isfinite(b) ? b : INFINITY;
+}
+
+/* The chosen spot's part of a result, saved while others compete. */
+typedef struct {
+    float contact_m[3], approach_m[3], normal[3], score, centre_dist_m, seal_rms_m, seal_coverage,
+          seal_spread_m, seal_gap_m;
+    double quat[4];
+    int seal, chosen;
+} chosen_spot;
+
+static void spot_save(const grasp_result *r, chosen_spot *c)
+{
+    memcpy(c->contact_m, r->contact_m, sizeof c->contact_m);
+    memcpy(c->approach_m, r->approach_m, sizeof c->approach_m);
+    memcpy(c->normal, r->normal, sizeof c->normal);
+    memcpy(c->quat, r->quat, sizeof c->quat);
+    c->score = r->score;
+    c->centre_dist_m = r->centre_dist_m;
+    c->seal_rms_m = r->seal_rms_m;
+    c->seal_coverage = r->seal_coverage;
+    c->seal_spread_m = r->seal_spread_m;
+    c->seal_gap_m = r->seal_gap_m;
+    c->seal = r->seal;
+    c->chosen = r->chosen;
+}
+
+static void spot_restore(grasp_result *r, const chosen_spot *c)
+{
+    memcpy(r->contact_m, c->contact_m, sizeof c->contact_m);
+    memcpy(r->approach_m, c->approach_m, sizeof c->approach_m);
+    memcpy(r->normal, c->normal, sizeof c->normal);
+    memcpy(r->quat, c->quat, sizeof c->quat);
+    r->score = c->score;
+    r->centre_dist_m = c->centre_dist_m;
+    r->seal_rms_m = c->seal_rms_m;
+    r->seal_coverage = c->seal_coverage;
+    r->seal_spread_m = c->seal_spread_m;
+    r->seal_gap_m = c->seal_gap_m;
+    r->seal = c->seal;
+    r->chosen = c->chosen;
 }
 
 int grasp_run(grasp_ctx *g, const grasp_params *p, const rigid3 *T, const grasp_input *in,
@@ -492,9 +602,6 @@ int grasp_run(grasp_ctx *g, const grasp_params *p, const rigid3 *T, const grasp_
     cloud_gather((const float (*)[3])g->b, g->keep3, n3, g->cloud);
     for (int i = 0; i < n3; i++)
         g->src[i] = g->keep1[g->keep2[g->keep3[i]]];
-    if (in->ext_gray)
-        for (int i = 0; i < n3; i++)
-            g->gray[i] = in->ext_gray[g->src[i]];
     r->n_cloud = n3;
     double t3 = now_ms();
     if (n3 < 3)
@@ -571,6 +678,30 @@ int grasp_run(grasp_ctx *g, const grasp_params *p, const rigid3 *T, const grasp_
         r->centre_m[a] = sp->centre == GRASP_CENTRE_BBOX ? 0.5f * (lo[a] + hi[a]) : (float)(c[a] / n3);
     double t6 = now_ms();
 
+    /* The seam map, once per frame, from the object's points in the
+     * camera frame (g->a: the two-cloud filter's output, still intact). */
+    seam_view seam = { &g->seam, T, 0, 0, 0, 0, (float)sp->seam_band_m };
+    const seam_view *seam_p = NULL;
+    g->seam.w = g->seam.h = 0;
+    if (sp->seal_check && sp->seam_check && in->image && in->image->rgb) {
+        const grasp_image *im = in->image;
+        seam.fx = im->fx;
+        seam.fy = im->fy;
+        seam.cx = im->cx;
+        seam.cy = im->cy;
+        int nl = build_seam_map(g, sp, im, (const float (*)[3])g->a, n1);
+        if (nl >= 0) {
+            seam_p = &seam;
+            r->seam_mask = g->seam.mask;
+            r->seam_box[0] = g->seam.x0;
+            r->seam_box[1] = g->seam.y0;
+            r->seam_box[2] = g->seam.x0 + g->seam.w - 1;
+            r->seam_box[3] = g->seam.y0 + g->seam.h - 1;
+            r->n_seam_px = nl;
+        }
+    }
+    double t6s = now_ms();
+
     /* Candidates: by score; each block of k_best nearest the centre first. */
     int nc = 0;
     for (int i = 0; i < n3; i++)
@@ -620,7 +751,7 @@ int grasp_run(grasp_ctx *g, const grasp_params *p, const rigid3 *T, const grasp_
 
     select_env env = { g, p, T, in, r, cloud, nrm, view, n1, 0,
                        cosf((float)sp->max_tilt_deg * (float)M_PI / 180.0f),
-                       sp->angle_check && !in->ignore_reach, -1, 0.0f, 0 };
+                       sp->angle_check && !in->ignore_reach, -1, 0.0f, 0, seam_p, 0 };
     /* Pass 0: a verified seal. Only when none passed, pass 1: a spot whose
      * seal the cloud is too sparse to judge; then, unless seal_required,
      * pass 2: the best spot that fails the seal check (the thesis would
@@ -636,8 +767,38 @@ int grasp_run(grasp_ctx *g, const grasp_params *p, const rigid3 *T, const grasp_
             break;
         for (int j = 0; j < limit; j++) {
             env.cur = j;
-            if (try_candidate(&env, g->order[j].idx, g->order[j].key, pass) == 0)
-                break;
+            if (try_candidate(&env, g->order[j].idx, g->order[j].key, pass) != 0)
+                continue;
+            /* A verified spot: the verified spots within seal_prefer_m of
+             * it and only that much farther from the centre compete on the
+             * seal they predict (a tilted axis adds about 2 R_g sin t to
+             * the spread, a saddle's flank less than its ridge). */
+            if (pass == 0 && sp->seal_check && sp->seal_prefer_m > 0.0) {
+                chosen_spot best;
+                spot_save(r, &best);
+                float bb = seal_badness(r), kmax = g->order[j].key + (float)sp->seal_prefer_m;
+                env.scan = 1;
+                const float *p0 = cloud[g->order[j].idx];
+                for (int k = j + 1, n = 0; k < limit && n < sp->seal_prefer_max && g->order[k].key <= kmax; k++) {
+                    /* Near the first spot too, not anywhere on the circle
+                     * of its distance to the centre. */
+                    const float *qk = cloud[g->order[k].idx];
+                    float dq[3] = { qk[0] - p0[0], qk[1] - p0[1], qk[2] - p0[2] };
+                    if (dot3(dq, dq) > (float)(sp->seal_prefer_m * sp->seal_prefer_m))
+                        continue;
+                    n++;
+                    env.cur = k;
+                    r->chosen = -1;
+                    if (try_candidate(&env, g->order[k].idx, g->order[k].key, 0) == 0 &&
+                        seal_badness(r) < bb - (float)sp->seal_prefer_gain_m) {
+                        spot_save(r, &best);
+                        bb = seal_badness(r);
+                    }
+                }
+                env.scan = 0;
+                spot_restore(r, &best);
+            }
+            break;
         }
     }
     double t7 = now_ms();
@@ -646,13 +807,24 @@ int grasp_run(grasp_ctx *g, const grasp_params *p, const rigid3 *T, const grasp_
     r->normals = nrm;
     r->scores = g->score;
     r->cloud_src = g->src;
-    const double stamps[GRASP_STAGE_COUNT + 1] = { t0, t1, t2, t3, t4, t5, t6, t7 };
+    const double stamps[GRASP_STAGE_COUNT + 1] = { t0, t1, t2, t3, t4, t5, t6, t6s, t7 };
     for (int k = 0; k < GRASP_STAGE_COUNT; k++)
         r->stage_ms[k] = stamps[k + 1] - stamps[k];
     if (r->chosen < 0) {
         r->status = GRASP_ERR_NO_GRASP;
-        snprintf(r->err, sizeof r->err, "grasp: all %d candidates rejected (%d of %d scored points)",
-                 r->n_tried, nc, n3);
+        int len = snprintf(r->err, sizeof r->err, "grasp: all %d candidates rejected (%d of %d scored points)",
+                           r->n_tried, nc, n3);
+        /* Which check, and for the seal why: "too curved for the cup" is
+         * an answer, "rejected" is not. */
+        for (int k = 0; k < GRASP_REJ_COUNT && len > 0 && (size_t)len < sizeof r->err; k++)
+            if (r->n_rejected[k] > 0)
+                len += snprintf(r->err + len, sizeof r->err - (size_t)len, " %s %d", grasp_reject_name(k),
+                                r->n_rejected[k]);
+        if (r->n_rejected[GRASP_REJ_SEAL] > 0)
+            for (int k = SEAL_WHY_SPARSE; k < SEAL_WHY_COUNT && len > 0 && (size_t)len < sizeof r->err; k++)
+                if (r->n_seal_why[k] > 0)
+                    len += snprintf(r->err + len, sizeof r->err - (size_t)len, " %s_%s %d",
+                                    grasp_reject_name(GRASP_REJ_SEAL), seal_why_name(k), r->n_seal_why[k]);
         return r->status;
     }
     r->status = GRASP_OK;

@@ -8,9 +8,10 @@
  *     -> normals (K-NN covariance, toward the camera, smoothed: E9)
  *     -> suction scores T2 (E6, E8), candidates near the centre (E5)
  *     -> checks: forbidden spots, approach angle, seal (lip ring on the
- *        cloud: plane, sectors, the curvature a quadric predicts under
- *        the lip, whose normal becomes the axis; dark lines in colour
- *        when ext_gray is given), reach,
+ *        cloud: plane, sectors, the spread and gap a quadric predicts
+ *        under the lip, whose normal becomes the axis; with the colour
+ *        image, no seam: the ring must not cross a thin dark line, seam.h,
+ *        found once per frame over the target's pixels), reach,
  *        collision (libccd); a candidate that fails is dropped and the
  *        next is taken. Spots whose seal the cloud is too sparse to judge
  *        come after the verified ones, and (seal_required = 0) the best
@@ -34,6 +35,7 @@
 
 #include "perception_c/grasp_params.h"
 #include "perception_c/rigid3.h"
+#include "perception_c/seal.h"
 
 #include <stddef.h>
 #include <stdint.h>
@@ -48,6 +50,15 @@ typedef struct {
     float r_m;
 } grasp_forbid;
 
+/* The registered colour image the clouds came from, for the seam test:
+ * the pinhole that back-projected the depth pixels, and the colour as
+ * loaded (before the median filter, which erases a one-pixel line). */
+typedef struct {
+    const uint8_t *rgb;        /* width x height x 3, R G B, row-major */
+    int    width, height;
+    double fx, fy, cx, cy;
+} grasp_image;
+
 typedef struct {
     const float (*raw)[3];     /* P_raw, camera frame, m */
     int n_raw;
@@ -58,9 +69,7 @@ typedef struct {
     const grasp_forbid *forbid;
     int n_forbid;
     int ignore_reach;          /* skip the workspace, reach and approach-angle checks */
-    const uint8_t *ext_gray;   /* optional: intensity (0-255) of each P_extended point,
-                                  from the registered colour, for the seal's
-                                  dark-line test (grooves below the depth resolution) */
+    const grasp_image *image;  /* optional: the colour, for the seam test (NULL: none) */
 } grasp_input;
 
 typedef enum {
@@ -90,6 +99,7 @@ typedef enum {
     GRASP_STAGE_TRANSFORM,
     GRASP_STAGE_NORMALS,
     GRASP_STAGE_SCORE,
+    GRASP_STAGE_SEAM,          /* the line pixels of the target, in colour */
     GRASP_STAGE_SELECT,        /* candidates, checks, pose */
     GRASP_STAGE_COUNT
 } grasp_stage;
@@ -129,6 +139,9 @@ typedef struct {
     float seal_rms_m;
     float seal_coverage;
     int   seal;                /* grasp_seal_state of the chosen spot */
+    float seal_spread_m;       /* its predicted lip spread and gap (NAN: not fitted) */
+    float seal_gap_m;
+    int   n_seal_why[SEAL_WHY_COUNT];  /* seal rejections by reason (pass 0) */
 
     int   n_tried;             /* candidates looked at, the chosen one included */
     int   n_rejected[GRASP_REJ_COUNT];
@@ -144,6 +157,12 @@ typedef struct {
     const float *scores;
     const int   *cloud_src;    /* index into P_extended of each final point */
     int   chosen;              /* index into cloud */
+
+    /* The seam map (context-owned): SEAM_* bits of the pixel box
+     * seam_box (x0 y0 x1 y1 inclusive); NULL when there was none. */
+    const uint8_t *seam_mask;
+    int   seam_box[4];
+    int   n_seam_px;           /* line pixels on the target */
 
     double stage_ms[GRASP_STAGE_COUNT];
 } grasp_result;

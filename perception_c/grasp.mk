@@ -11,6 +11,7 @@ GRASP_SRC := \
 	perception_c/cloud_filter.c \
 	perception_c/normals.c \
 	perception_c/seal.c \
+	perception_c/seam.c \
 	perception_c/collide.c \
 	perception_c/pose.c \
 	perception_c/grasp.c \
@@ -33,6 +34,11 @@ $(BUILD)/tests/test_grasp_geometry: $(call objs,tests/grasp/test_geometry.c $(GR
 
 TESTS += $(BUILD)/tests/test_grasp_select
 $(BUILD)/tests/test_grasp_select: $(call objs,tests/grasp/test_select.c $(GRASP_TEST_COMMON)) $(GRASP_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $^ $(GRASP_LINK) $(LIBS_CHECK)
+
+TESTS += $(BUILD)/tests/test_grasp_seam
+$(BUILD)/tests/test_grasp_seam: $(call objs,tests/grasp/test_seam.c $(GRASP_TEST_COMMON)) $(GRASP_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $^ $(GRASP_LINK) $(LIBS_CHECK)
 

@@ -7,6 +7,7 @@
 
 #include "perception_c/cv_shim.h"
 #include "perception_c/draw.h"
+#include "perception_c/seam.h"
 #include "perception_c/status.h"
 
 size_t grasp_montage_scratch_size(int w, int h)
@@ -36,7 +37,8 @@ static void blit(uint8_t *dst, int w, int h, const uint8_t *panel, int ox, int o
 }
 
 static const uint8_t RED[3] = { 255, 40, 40 }, YELLOW[3] = { 255, 230, 0 },
-                     GREEN[3] = { 40, 220, 60 }, WHITE[3] = { 255, 255, 255 };
+                     GREEN[3] = { 40, 220, 60 }, WHITE[3] = { 255, 255, 255 },
+                     MAGENTA[3] = { 255, 0, 255 };
 
 /* Panel 4: orthographic view across the grasp axis. */
 static void draw_cloud_view(uint8_t *panel, int w, int h, const grasp_result *r)
@@ -118,6 +120,16 @@ int grasp_montage_write(const char *path, const frame *f, const int32_t *labels,
     /* 1: colour, box, grasp. */
     memcpy(panel, f->rgb, np * 3);
     cvs_draw_rect(panel, w, h, t->bbox[0], t->bbox[1], t->bbox[2], t->bbox[3], YELLOW, 1);
+    /* The seam test's line pixels, magenta (the lip must not cross them). */
+    if (r->seam_mask) {
+        int bw = r->seam_box[2] - r->seam_box[0] + 1, bh = r->seam_box[3] - r->seam_box[1] + 1;
+        for (int y = 0; y < bh; y++)
+            for (int x = 0; x < bw; x++) {
+                int u = r->seam_box[0] + x, v = r->seam_box[1] + y;
+                if ((r->seam_mask[(size_t)y * bw + x] & SEAM_LINE) && u >= 0 && v >= 0 && u < w && v < h)
+                    memcpy(panel + ((size_t)v * w + u) * 3, MAGENTA, 3);
+            }
+    }
     if (r->chosen >= 0) {
         cvs_draw_line(panel, w, h, au[0], au[1], cu[0], cu[1], RED, 2);
         cvs_draw_circle(panel, w, h, cu[0], cu[1], 4, RED, 2);

@@ -1,5 +1,6 @@
 /* grasp_montage.h — montage.png in the spirit of thesis Figure 41: the
- * registered colour image (target box, grasp point and approach), the
+ * registered colour image (target box, grasp point and approach, the seam
+ * test's line pixels in magenta), the
  * segmentation, the selected section (P_raw bright, the final cloud's
  * pixels green), and the final cloud seen from the side of the grasp axis
  * with the approach arrow. Four panels of the frame's size, 2 x 2.

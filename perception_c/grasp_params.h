@@ -9,7 +9,7 @@
  *
  * grasp_params_default(): our pipeline. grasp_params_thesis(): the
  * thesis as written (two-cloud filter of Figure 33, K = 25 smoothest
- * points, centroid, mean normal, no seal/angle/reach/collision checks),
+ * points, centroid, mean normal, no seal/seam/angle/reach/collision checks),
  * with the errata that keep it from crashing or inverting its own text
  * (E1, E2, E3, E4, E6, E8, E9, E10).
  */
@@ -70,9 +70,24 @@ typedef struct {
     double seal_sector_on_frac; /* a sector's points on the plane, at least this share */
     double seal_min_expected;   /* an empty sector where this many points were expected is an edge */
     double seal_min_coverage;   /* share of sectors verified for a verified seal */
-    double seal_dark_ratio;     /* dark-line test: darker than this x the ring's median; 0 off */
     double seal_spread_max_m;   /* lip height spread at R_g from a quadric fit of the ring
-                                   (curvature the lip must follow); 0 off */
+                                   (curvature the lip must follow), and the largest gap
+                                   under the pressed lip; 0 off */
+    double seal_press_m;        /* the lip's press past its first touch (the gap test) */
+    double seal_prefer_m;       /* after the first verified spot, the verified spots within
+                                   this much more distance to the centre compete on their
+                                   predicted spread and gap; 0: the first */
+    int   seal_prefer_max;     /* candidates looked at for that, at most */
+    double seal_prefer_gain_m;  /* a farther spot wins only when it predicts this much less */
+
+    int   seam_check;          /* the ring must not cross a thin dark line in colour
+                                  (needs grasp_input.image; part of the seal check) */
+    double seam_rel_margin;     /* a line pixel is darker than both sides by this share */
+    double seam_abs_margin;     /* and by this many grey levels */
+    int   seam_max_width_px;   /* sides looked for 1 .. this many pixels away */
+    int   seam_min_len_px;     /* shorter runs of line pixels are texture corners or noise */
+    int   seam_gap_px;         /* a run of line pixels bridges gaps this long (dashed lines) */
+    double seam_band_m;         /* the ring is tested over R_g +- this */
 
     int   angle_check;
     double max_tilt_deg;        /* between the outward normal and robot +Z: side faces (90)
@@ -147,8 +162,19 @@ static inline void grasp_params_default(grasp_params *p)
     s->seal_sector_on_frac = 0.8;
     s->seal_min_expected = 3.0;
     s->seal_min_coverage = 0.75;
-    s->seal_dark_ratio = 0.6;
     s->seal_spread_max_m = 0.0035;
+    s->seal_press_m = 0.001;
+    s->seal_prefer_m = 0.005;
+    s->seal_prefer_max = 32;
+    s->seal_prefer_gain_m = 0.0003;
+
+    s->seam_check = 1;
+    s->seam_rel_margin = 0.06;
+    s->seam_abs_margin = 6.0;
+    s->seam_max_width_px = 1;
+    s->seam_min_len_px = 3;
+    s->seam_gap_px = 1;
+    s->seam_band_m = 0.003;
 
     s->angle_check = 1;
     s->max_tilt_deg = 95.0;
@@ -186,6 +212,7 @@ static inline void grasp_params_thesis(grasp_params *p)
     p->suction.axis_from_plane = 0;              /* mean normal within R_g */
     p->suction.min_score = 0.0;
     p->suction.seal_check = 0;
+    p->suction.seam_check = 0;
     p->suction.angle_check = 0;
     p->suction.reach_check = 0;
     p->suction.collision_check = 0;

@@ -1,4 +1,5 @@
-/* seal.c — ring plane residual and sector coverage; see seal.h. */
+/* seal.c — ring plane residual, sector coverage, lip spread and gap,
+ * seams; see seal.h. */
 #include "perception_c/seal.h"
 
 #include "perception_c/eigen_shim.h"
@@ -44,13 +45,19 @@ static int solve6(double A[6][6], double b[6], double x[6])
  * radius R with the cup's axis along the quadric's normal at p (axis_out:
  * the tilt that takes out the quadric's linear terms, at most
  * SEAL_AXIS_MAX_TILT from v; the quadratic terms then give the spread).
- * Coordinates are scaled by 1/R for conditioning. NAN (axis_out = v) when
- * the fit is singular. */
+ * Coordinates are scaled by 1/R for conditioning. *gap_out: the highest
+ * point of the cup's face (centre, half radius, lip: the world's contact
+ * pattern) above the lowest point of the lip circle, the largest gap once
+ * the face touches. NAN (axis_out = v) when the fit is singular. */
 #define SEAL_AXIS_MAX_TILT 0.18   /* rad, ~10 deg: beyond, the fit is noise */
+#define LIP_SAMPLES 32       /* round the lip circle */
+#define FACE_SAMPLES 8       /* round the half-radius circle of the face */
 static float lip_spread(const float (*pts)[3], const int *idx, int n, const float p[3], const double e1[3],
-                        const double e2[3], const double v[3], double R, double axis_out[3])
+                        const double e2[3], const double v[3], double R, double axis_out[3], float *gap_out,
+                        double coef_out[6])
 {
     memcpy(axis_out, v, 3 * sizeof *axis_out);
+    *gap_out = NAN;
     double A[6][6] = { { 0 } }, b[6] = { 0 }, x[6];
     for (int t = 0; t < n; t++) {
         const float *q = pts[idx[t]];
@@ -67,6 +74,8 @@ static float lip_spread(const float (*pts)[3], const int *idx, int n, const floa
     }
     if (solve6(A, b, x) != 0)
         return NAN;
+    memcpy(coef_out, x, sizeof x);
+
     /* The gradient at p (h per metre), and the normal it gives. */
     double gx = x[3] / R, gy = x[4] / R, gl = sqrt(gx * gx + gy * gy);
     if (gl > tan(SEAL_AXIS_MAX_TILT)) {
@@ -79,17 +88,32 @@ static float lip_spread(const float (*pts)[3], const int *idx, int n, const floa
     /* Linear terms beyond what the tilt took out stay in the spread. */
     double rx = x[3] - gx * R, ry = x[4] - gy * R;
     double lo = INFINITY, hi = -INFINITY;
-    for (int k = 0; k < 32; k++) {
-        double th = 2.0 * M_PI * k / 32, c = cos(th), s = sin(th);
+    for (int k = 0; k < LIP_SAMPLES; k++) {
+        double th = 2.0 * M_PI * k / LIP_SAMPLES, c = cos(th), s = sin(th);
         double h = x[0] * c * c + x[1] * c * s + x[2] * s * s + rx * c + ry * s;
         if (h < lo) lo = h;
         if (h > hi) hi = h;
     }
+    /* The face's highest point: the lip, its centre (h = 0 there, the
+     * constant term being common to all) or the half-radius circle. */
+    double top = hi > 0.0 ? hi : 0.0;
+    for (int k = 0; k < FACE_SAMPLES; k++) {
+        double th = 2.0 * M_PI * k / FACE_SAMPLES, c = 0.5 * cos(th), s = 0.5 * sin(th);
+        double h = x[0] * c * c + x[1] * c * s + x[2] * s * s + rx * c + ry * s;
+        if (h > top) top = h;
+    }
+    *gap_out = (float)(top - lo);
     return (float)(hi - lo);
 }
 
+const char *seal_why_name(int why)
+{
+    static const char *names[SEAL_WHY_COUNT] = { "ok", "sparse", "edge", "rough", "curved", "gap", "seam" };
+    return why >= 0 && why < SEAL_WHY_COUNT ? names[why] : "?";
+}
+
 seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const float (*pts)[3],
-                        const uint8_t *gray, const float p[3], const float n[3],
+                        const seam_view *seam, const float p[3], const float n[3],
                         float density_per_m2, int *scratch, seal_report *rep)
 {
     seal_report r;
@@ -97,6 +121,7 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
     memcpy(r.plane_normal, n, sizeof r.plane_normal);
     r.rms_m = NAN;
     r.spread_m = NAN;
+    r.gap_m = NAN;
     double rin = sp->ring_inner * sp->radius_m, rout = sp->ring_outer * sp->radius_m;
     int sectors = sp->sectors < 1 ? 1 : (sp->sectors > SEAL_SECTORS_MAX ? SEAL_SECTORS_MAX : sp->sectors);
     double expected = density_per_m2 * M_PI * (rout * rout - rin * rin) / sectors;
@@ -120,8 +145,10 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
     }
     r.n_ring = nr;
     if (nr < 6) {
+        seal_verdict v = expected * sectors >= 6.0 * sp->min_expected ? SEAL_BAD : SEAL_UNKNOWN;
+        r.why = v == SEAL_BAD ? SEAL_WHY_EDGE : SEAL_WHY_SPARSE;
         if (rep) *rep = r;
-        return expected * sectors >= 6.0 * sp->min_expected ? SEAL_BAD : SEAL_UNKNOWN;
+        return v;
     }
     for (int a = 0; a < 3; a++)
         c[a] /= nr;
@@ -136,6 +163,7 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
         cov[k] /= nr;
     double v[3], lam[3];
     if (eig_sym3_smallest(cov, v, lam) != 0) {
+        r.why = SEAL_WHY_EDGE;
         if (rep) *rep = r;
         return SEAL_BAD;
     }
@@ -146,28 +174,8 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
         r.plane_normal[a] = (float)v[a];
     r.rms_m = (float)sqrt(lam[0] > 0.0 ? lam[0] : 0.0);
 
-    /* The ring's median intensity, for the dark-line test. Intensity 0 is
-     * no colour, not a dark surface: the registered colour's holes (a
-     * Kinect v2 leaves whole runs of mapped pixels black where the colour
-     * camera saw nothing, or on its scan-line drop-outs), which would
-     * otherwise read as a dark line under every lip they cross. */
-    int dark_below = -1;
-    if (gray && sp->dark_ratio > 0.0f) {
-        int hist[256] = { 0 }, ncol = 0;
-        for (int t = 0; t < nr; t++)
-            if (gray[scratch[t]] > 0) {
-                hist[gray[scratch[t]]]++;
-                ncol++;
-            }
-        if (ncol > 0) {
-            int acc = 0, med = 1;
-            while (med < 255 && (acc += hist[med]) * 2 < ncol)
-                med++;
-            dark_below = (int)(sp->dark_ratio * (float)med);
-        }
-    }
     /* Sectors, in the ring's plane. */
-    int all[SEAL_SECTORS_MAX] = { 0 }, on[SEAL_SECTORS_MAX] = { 0 }, dark[SEAL_SECTORS_MAX] = { 0 };
+    int all[SEAL_SECTORS_MAX] = { 0 }, on[SEAL_SECTORS_MAX] = { 0 };
     double e1[3], e2[3];
     {
         double hx[3] = { fabs(v[0]) < 0.9 ? 1.0 : 0.0, fabs(v[0]) < 0.9 ? 0.0 : 1.0, 0.0 };
@@ -181,9 +189,18 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
         e2[1] = v[2] * e1[0] - v[0] * e1[2];
         e2[2] = v[0] * e1[1] - v[1] * e1[0];
     }
+    /* With the quadric, a sector's points lie on the seated surface when
+     * they are near it, not near the plane: a tube's ring sags below the
+     * plane by more than the height tolerance (6.7 mm at 1.3 R_g on a
+     * 15 mm tube), which the spread test judges instead. */
+    double quad[6] = { 0 };
+    int have_quad = 0;
     if (sp->spread_max_m > 0.0f && nr >= 12) {
         double ax[3];
-        r.spread_m = lip_spread(pts, scratch, nr, p, e1, e2, v, sp->radius_m, ax);
+        float gap;
+        r.spread_m = lip_spread(pts, scratch, nr, p, e1, e2, v, sp->radius_m, ax, &gap, quad);
+        have_quad = isfinite(r.spread_m);
+        r.gap_m = isfinite(gap) ? gap - sp->press_m : NAN;
         for (int a = 0; a < 3; a++)
             r.plane_normal[a] = (float)ax[a];
     }
@@ -194,23 +211,23 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
         double dp[3] = { q[0] - p[0], q[1] - p[1], q[2] - p[2] };
         double x = dp[0] * e1[0] + dp[1] * e1[1] + dp[2] * e1[2];
         double y = dp[0] * e2[0] + dp[1] * e2[1] + dp[2] * e2[2];
+        if (have_quad) {
+            double u = x / sp->radius_m, w = y / sp->radius_m;
+            h = dp[0] * v[0] + dp[1] * v[1] + dp[2] * v[2] -
+                (quad[0] * u * u + quad[1] * u * w + quad[2] * w * w + quad[3] * u + quad[4] * w + quad[5]);
+        }
         int s = (int)((atan2(y, x) + M_PI) / (2.0 * M_PI) * sectors);
         if (s >= sectors) s = sectors - 1;
         if (s < 0) s = 0;
         all[s]++;
         if (fabs(h) <= sp->height_tol_m)
             on[s]++;
-        if (dark_below >= 0 && gray[scratch[t]] > 0 && gray[scratch[t]] < dark_below)
-            dark[s]++;
     }
     int good = 0, bad = 0;
     for (int s = 0; s < sectors; s++) {
         if (all[s] == 0) {
             if (expected >= sp->min_expected)
                 bad++;   /* an edge or a hole where points should be */
-        } else if (dark[s] > 0) {
-            bad++;       /* a dark line under the lip: a groove or a seam */
-            r.dark_sectors++;
         } else if ((float)on[s] >= sp->sector_on_frac * (float)all[s]) {
             good++;
         } else {
@@ -219,11 +236,21 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
     }
     r.coverage = (float)good / (float)sectors;
     r.bad_sectors = bad;
+    seal_verdict verdict = r.coverage >= sp->min_coverage ? SEAL_OK : SEAL_UNKNOWN;
+    r.why = verdict == SEAL_OK ? SEAL_WHY_NONE : SEAL_WHY_SPARSE;
+    if (bad > 0)
+        r.why = SEAL_WHY_EDGE;
+    else if (r.rms_m > sp->rms_max_m)
+        r.why = SEAL_WHY_ROUGH;
+    else if (seam && seam_ring_crosses(seam, p, r.plane_normal, sp->radius_m))
+        r.why = SEAL_WHY_SEAM;     /* air leaks along the line */
+    else if (sp->spread_max_m > 0.0f && r.spread_m > sp->spread_max_m)
+        r.why = SEAL_WHY_CURVED;   /* the lip cannot follow this curvature */
+    else if (sp->spread_max_m > 0.0f && r.gap_m > sp->spread_max_m)
+        r.why = SEAL_WHY_GAP;      /* the lip stays off the surface somewhere */
+    if (r.why > SEAL_WHY_SPARSE)
+        verdict = SEAL_BAD;
     if (rep)
         *rep = r;
-    if (bad > 0 || r.rms_m > sp->rms_max_m)
-        return SEAL_BAD;
-    if (sp->spread_max_m > 0.0f && r.spread_m > sp->spread_max_m)
-        return SEAL_BAD;   /* the lip cannot follow this curvature */
-    return r.coverage >= sp->min_coverage ? SEAL_OK : SEAL_UNKNOWN;
+    return verdict;
 }

@@ -7,15 +7,19 @@
  * their residual is within a tolerance and the lip lies on that plane all
  * the way round: the ring is cut into sectors, each of which must hold
  * mostly points within the height tolerance of the plane. Over a groove a
- * sector's points are off the plane (or, for a groove finer than the
- * depth resolution, dark in the colour image); over an edge or a hole
- * sectors are empty where the local density says points should be.
+ * sector's points are off the plane; over an edge or a hole sectors are
+ * empty where the local density says points should be. A groove finer
+ * than the depth resolution shows only in colour: with a seam map
+ * (seam.h) the ring, projected into the image, must not cross a line.
  *
  * A plane cannot tell a ring that follows a cylinder (or a saddle) from one
  * that seats: the ring is also fitted with a quadric h = a x^2 + b xy +
  * c y^2 + d x + e y + f in the plane's frame, and the spread of h round the
  * lip circle (radius R_g, what the world's seal test measures along the
- * axis) must stay within spread_max_m.
+ * axis) must stay within spread_max_m; so must the largest gap under the
+ * lip once the cup is pressed on: the cup first touches the highest point
+ * of its face (on a dome its centre, with the whole lip still in the air),
+ * then is pressed in by press_m.
  *
  * Where the cloud is too sparse to see the ring (a far object, a coarse
  * sensor), the answer is SEAL_UNKNOWN rather than a guess either way; the
@@ -27,6 +31,7 @@
 
 #include <stdint.h>
 
+#include "perception_c/seam.h"
 #include "perception_c/voxel_index.h"
 
 #define SEAL_SECTORS_MAX 64
@@ -42,39 +47,50 @@ typedef struct {
     float sector_on_frac;   /* a sector with points needs this share on the plane */
     float min_expected;     /* an empty sector is an edge when this many points were expected */
     float min_coverage;     /* share of verified sectors for SEAL_OK */
-    float dark_ratio;       /* a ring point darker than this x the ring's median
-                               intensity is a dark line (a groove, a seam): its
-                               sector is bad (intensity 0 is no colour, a
-                               registration hole, and is ignored). 0: no
-                               intensity test */
     float spread_max_m;     /* the lip's height spread the cup absorbs: the ring
                                heights of a quadric fitted to the ring, at exactly
                                R_g along the axis (curvature, not just tilt: a
                                plane fit's rms hides a cylinder's 3 mm sag in
-                               1 mm); 0: no curvature test */
+                               1 mm); also the largest gap under the pressed lip;
+                               0: no curvature test */
+    float press_m;          /* how far the cup is pressed on past its first touch */
 } seal_params;
 
 typedef enum { SEAL_OK = 0, SEAL_BAD = -1, SEAL_UNKNOWN = 1 } seal_verdict;
+
+/* Why a verdict is not SEAL_OK (the first reason found). */
+typedef enum {
+    SEAL_WHY_NONE = 0,
+    SEAL_WHY_SPARSE,        /* too few points to judge (SEAL_UNKNOWN) */
+    SEAL_WHY_EDGE,          /* sectors empty or off the plane: an edge, a step, a groove in depth */
+    SEAL_WHY_ROUGH,         /* the ring's plane residual */
+    SEAL_WHY_CURVED,        /* the lip's height spread (curvature) */
+    SEAL_WHY_GAP,           /* the gap under the pressed lip (a dome too small for the cup) */
+    SEAL_WHY_SEAM,          /* the ring crosses a thin dark line in colour */
+    SEAL_WHY_COUNT
+} seal_why;
+
+const char *seal_why_name(int why);
 
 typedef struct {
     float rms_m;
     float coverage;         /* verified sectors / sectors */
     int   bad_sectors;      /* with points off the plane, or empty where points were expected */
-    int   dark_sectors;     /* of those, crossed by a dark line */
+    int   why;              /* seal_why */
     float plane_normal[3];  /* of the ring, oriented like the given axis; with
                                spread_max_m > 0 the quadric's normal at p */
     int   n_ring;           /* points on the ring */
     float spread_m;         /* predicted lip height spread at R_g (quadric fit), NAN if not fitted */
+    float gap_m;            /* predicted largest gap under the pressed lip, NAN if not fitted */
 } seal_report;
 
 /* The verdict for a cup at p with axis n (outward, unit). pts are the
  * points vi indexes; density_per_m2 the local point density (points per
  * square metre of surface) that predicts how many points a sector should
- * hold. gray (may be NULL) is an intensity per point, for the dark-line
- * test: a groove finer than the depth resolution still shows in colour.
- * scratch holds SEAL_POINTS_MAX ints. */
+ * hold. seam (may be NULL: no colour test) holds the frame's line pixels
+ * and the camera. scratch holds SEAL_POINTS_MAX ints. */
 seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const float (*pts)[3],
-                        const uint8_t *gray, const float p[3], const float n[3],
+                        const seam_view *seam, const float p[3], const float n[3],
                         float density_per_m2, int *scratch, seal_report *rep);
 
 #endif

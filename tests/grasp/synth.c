@@ -84,3 +84,61 @@ double synth_angle_deg(const float a[3], const double b[3])
     if (c < -1.0) c = -1.0;
     return acos(c) * 180.0 / M_PI;
 }
+
+/* Robot point -> pixel of the pinhole camera of T. 0, or -1 behind it. */
+static int to_pixel(const rigid3 *T, const synth_camera *cam, const double p[3], double uv[2])
+{
+    const double *R = T->R;
+    double d[3] = { p[0] - T->t[0], p[1] - T->t[1], p[2] - T->t[2] }, c[3];
+    for (int a = 0; a < 3; a++)
+        c[a] = R[0 * 3 + a] * d[0] + R[1 * 3 + a] * d[1] + R[2 * 3 + a] * d[2];
+    if (!(c[2] > 0.0))
+        return -1;
+    uv[0] = cam->fx * c[0] / c[2] + cam->cx;
+    uv[1] = cam->fy * c[1] / c[2] + cam->cy;
+    return 0;
+}
+
+void synth_image_plane(uint8_t *rgb, const rigid3 *T, const synth_camera *cam, double plane_z,
+                       synth_color_fn fn, void *user, double noise_sigma, uint64_t *rng)
+{
+    const double *R = T->R;
+    for (int v = 0; v < cam->height; v++)
+        for (int u = 0; u < cam->width; u++) {
+            uint8_t *px = rgb + 3 * ((size_t)v * cam->width + u);
+            /* The ray in the robot frame: R (x, y, 1). */
+            double c[3] = { (u - cam->cx) / cam->fx, (v - cam->cy) / cam->fy, 1.0 }, d[3];
+            for (int a = 0; a < 3; a++)
+                d[a] = R[a * 3 + 0] * c[0] + R[a * 3 + 1] * c[1] + R[a * 3 + 2] * c[2];
+            px[0] = px[1] = px[2] = 0;
+            if (!(d[2] < 0.0))
+                continue;
+            double s = (plane_z - T->t[2]) / d[2];
+            double col[3];
+            fn(T->t[0] + s * d[0], T->t[1] + s * d[1], user, col);
+            for (int k = 0; k < 3; k++) {
+                double x = col[k] + (noise_sigma > 0.0 ? noise_sigma * synth_gauss(rng) : 0.0);
+                px[k] = (uint8_t)(x < 1.0 ? 1.0 : x > 255.0 ? 255.0 : lround(x));
+            }
+        }
+}
+
+void synth_image_line(uint8_t *rgb, const rigid3 *T, const synth_camera *cam, const double a[3],
+                      const double b[3], double factor)
+{
+    double ua[2], ub[2];
+    if (to_pixel(T, cam, a, ua) || to_pixel(T, cam, b, ub))
+        return;
+    /* One pixel a step along the major image axis: a line one pixel wide. */
+    double du = ub[0] - ua[0], dv = ub[1] - ua[1];
+    int n = (int)ceil(fmax(fabs(du), fabs(dv)));
+    for (int k = 0; k <= n; k++) {
+        double t = n > 0 ? (double)k / n : 0.0;
+        long u = lround(ua[0] + t * du), v = lround(ua[1] + t * dv);
+        if (u < 0 || v < 0 || u >= cam->width || v >= cam->height)
+            continue;
+        uint8_t *px = rgb + 3 * ((size_t)v * cam->width + (size_t)u);
+        for (int c = 0; c < 3; c++)
+            px[c] = (uint8_t)lround(px[c] * factor);
+    }
+}

@@ -388,7 +388,7 @@ START_TEST(test_seal_spread_sees_curvature)
     int *scratch = malloc(SEAL_POINTS_MAX * sizeof *scratch);
     voxel_index *vi = voxel_index_create(SEAL_GRID * SEAL_GRID);
     const float up[3] = { 0, 0, 1 }, origin[3] = { 0, 0, 0 };
-    seal_params sp = { 0.01f, 0.01f, 0.01f, 0.7f, 1.3f, 8, 0.8f, 3.0f, 0.75f, 0.0f, 0.0025f };
+    seal_params sp = { 0.01f, 0.01f, 0.01f, 0.7f, 1.3f, 8, 0.8f, 3.0f, 0.75f, 0.0025f, 0.0f };
     const float density = 1.0f / (0.001f * 0.001f);
     for (int kind = 0; kind < 3; kind++) {
         int n = height_field(p, kind, kind == 0 ? 0.018 : 0.030, 20.0 * M_PI / 180.0);
@@ -410,6 +410,14 @@ START_TEST(test_seal_spread_sees_curvature)
             ck_assert_float_le(rep.spread_m, 0.0003f);
             ck_assert_int_eq(v, SEAL_OK);
         }
+        /* The gap under the lip once the face touches: on the 30 mm
+         * sphere the centre touches first and the lip hangs its sag,
+         * 30 - sqrt(30^2 - 10^2) = 1.72 mm, above the surface; on the
+         * planes nothing. */
+        if (kind == 1)
+            ck_assert_msg(rep.gap_m >= 0.0015f && rep.gap_m <= 0.0019f, "gap %.3f mm", rep.gap_m * 1e3);
+        else if (kind == 2)
+            ck_assert_msg(rep.gap_m <= 0.0003f, "gap %.3f mm", rep.gap_m * 1e3);
         /* Off: the same ring passes the plane tests alone (rms within 1 cm). */
         seal_params off = sp;
         off.spread_max_m = 0.0f;

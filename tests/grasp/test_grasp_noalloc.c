@@ -35,6 +35,12 @@ void *aligned_alloc(size_t align, size_t n) { if (counting) allocations++; retur
 
 enum { CAP = 60000 };
 
+static void grey(double x, double y, void *user, double c[3])
+{
+    (void)x; (void)y; (void)user;
+    c[0] = c[1] = c[2] = 150;
+}
+
 START_TEST(test_grasp_run_allocates_nothing)
 {
     rigid3 T;
@@ -57,9 +63,15 @@ START_TEST(test_grasp_run_allocates_nothing)
     synth_to_camera(&T, &raw, 0);
     synth_to_camera(&T, &ext, 0);
     synth_to_camera(&T, &obst, 0);
-    uint8_t *gray = malloc((size_t)ext.n);
-    for (int i = 0; i < ext.n; i++)
-        gray[i] = (uint8_t)(100 + (i % 7));
+    /* The colour for the seam test: the top's grey with a one-pixel dark
+     * line across it, so that the map finds line pixels and the ring test
+     * runs. */
+    const synth_camera cam = { 512, 424, 365.456, 365.456, 254.878, 205.395 };
+    uint8_t *rgb = malloc((size_t)cam.width * cam.height * 3);
+    synth_image_plane(rgb, &T, &cam, hi[2], grey, NULL, 2.0, &rng);
+    double la[3] = { lo[0], 0.0, hi[2] }, lb[3] = { hi[0], 0.0, hi[2] };
+    synth_image_line(rgb, &T, &cam, la, lb, 0.7);
+    grasp_image im = { rgb, cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy };
     grasp_ctx *g = grasp_ctx_create(CAP);
     ck_assert_ptr_nonnull(g);
     /* The counter sees an allocation (the wrappers are the ones linked). */
@@ -70,7 +82,7 @@ START_TEST(test_grasp_run_allocates_nothing)
     ck_assert_int_eq(allocations, 1);
     grasp_forbid fb = { { 1.0f, 0.0f, 0.08f }, 0.01f };
     grasp_input in = { (const float (*)[3])raw.p, raw.n, (const float (*)[3])ext.p, ext.n,
-                       (const float (*)[3])obst.p, obst.n, &fb, 1, 0, gray };
+                       (const float (*)[3])obst.p, obst.n, &fb, 1, 0, &im };
     grasp_params p[2];
     grasp_params_default(&p[0]);
     grasp_params_thesis(&p[1]);
@@ -90,8 +102,9 @@ START_TEST(test_grasp_run_allocates_nothing)
     counting = 0;
     ck_assert_int_eq(allocations, 0);
     ck_assert_int_ge(r.n_rejected[GRASP_REJ_FORBIDDEN] + r.n_rejected[GRASP_REJ_COLLISION], 1);
+    ck_assert_int_ge(r.n_seam_px, 1);
     grasp_ctx_destroy(g);
-    free(gray);
+    free(rgb);
     synth_free(&raw);
     synth_free(&ext);
     synth_free(&obst);

@@ -60,8 +60,7 @@ START_TEST(test_click_targets_grasp_inside_box)
     frame *f = frame_create();
     grasp_ctx *g = grasp_ctx_create(640 * 480);
     float (*raw)[3] = malloc(640 * 480 * sizeof *raw), (*ext)[3] = malloc(640 * 480 * sizeof *ext);
-    uint8_t *gray = malloc(640 * 480);
-    ck_assert(pl && f && g && raw && ext && gray);
+    ck_assert(pl && f && g && raw && ext);
     for (int k = 0; k < n; k++) {
         const click *c = &clicks[k];
         char dir[4200], err[512];
@@ -74,11 +73,10 @@ START_TEST(test_click_targets_grasp_inside_box)
         ck_assert_msg(pipeline_target(pl, px, &t, err, sizeof err) == 0, "%s: %s", c->folder, err);
         for (size_t i = 0; i < t.n_raw; i++)
             memcpy(raw[i], t.p_raw[i].xyz, sizeof raw[i]);
-        for (size_t i = 0; i < t.n_extended; i++) {
+        for (size_t i = 0; i < t.n_extended; i++)
             memcpy(ext[i], t.p_extended[i].xyz, sizeof ext[i]);
-            const uint8_t *c3 = f->rgb + 3 * ((size_t)t.p_extended[i].v * f->width + t.p_extended[i].u);
-            gray[i] = (uint8_t)((c3[0] + c3[1] + c3[2]) / 3);
-        }
+        /* The colour as loaded, for the seam test. */
+        grasp_image im = { f->rgb, f->width, f->height, f->cam.fx, f->cam.fy, f->cam.cx, f->cam.cy };
         const frame *pf = pipeline_frame(pl);
         rigid3 T;
         memcpy(T.R, pf->T_robot_cam.R, sizeof T.R);
@@ -86,7 +84,7 @@ START_TEST(test_click_targets_grasp_inside_box)
         grasp_params gp;
         grasp_params_default(&gp);
         grasp_input in = { (const float (*)[3])raw, (int)t.n_raw, (const float (*)[3])ext,
-                           (int)t.n_extended, NULL, 0, NULL, 0, 1, gray };
+                           (int)t.n_extended, NULL, 0, NULL, 0, 1, &im };
         grasp_result r;
         int rc = grasp_run(g, &gp, &T, &in, &r);
         ck_assert_msg(rc == GRASP_OK, "%s %d,%d: %s", c->folder, c->u, c->v, r.err);
@@ -114,7 +112,6 @@ START_TEST(test_click_targets_grasp_inside_box)
     }
     free(raw);
     free(ext);
-    free(gray);
     grasp_ctx_destroy(g);
     frame_destroy(f);
     pipeline_destroy(pl);

@@ -221,37 +221,6 @@ START_TEST(test_seal_rejects_groove)
 }
 END_TEST
 
-START_TEST(test_seal_rejects_dark_line)
-{
-    /* A groove finer than the depth resolution: flat in depth, a dark
-     * line across the top face's centre in colour (y = 0). With the
-     * intensities the lip clears it; without them the centre is taken. */
-    for (int with_gray = 0; with_gray < 2; with_gray++) {
-        scene s;
-        scene_init(&s);
-        scene_box(&s, 0.0);
-        uint8_t *gray = malloc((size_t)s.ext.n);
-        for (int i = 0; i < s.ext.n; i++)
-            gray[i] = (s.ext.p[i][2] > 0.079f && fabsf(s.ext.p[i][1]) <= 0.0011f) ? 60 : 200;
-        s.in.ext_gray = with_gray ? gray : NULL;
-        ck_assert_int_eq(scene_run(&s), GRASP_OK);
-        ck_assert_float_eq_tol(s.r.contact_m[2], 0.08f, 1e-5f);
-        if (with_gray) {
-            ck_assert_int_ge(s.r.n_rejected[GRASP_REJ_SEAL], 1);
-            ck_assert_int_eq(s.r.rejected[0].reason, GRASP_REJ_SEAL);
-            /* The lip ring (out to 1.3 R_g) does not reach the line. */
-            ck_assert_float_gt(fabsf(s.r.contact_m[1]), 0.7f * 0.01f);
-            ck_assert_int_eq(s.r.seal, GRASP_SEAL_VERIFIED);
-        } else {
-            ck_assert_int_eq(s.r.n_rejected[GRASP_REJ_SEAL], 0);
-            ck_assert_float_lt(fabsf(s.r.contact_m[1]), 0.004f);
-        }
-        free(gray);
-        scene_free(&s);
-    }
-}
-END_TEST
-
 START_TEST(test_angle_limit_takes_flat_face)
 {
     /* A large face tilted 50 degrees (most of the points: the centroid is
@@ -443,7 +412,6 @@ int main(void)
     tcase_add_test(tc, test_tilted_face_gives_tilt);
     tcase_add_test(tc, test_forbid_takes_next);
     tcase_add_test(tc, test_seal_rejects_groove);
-    tcase_add_test(tc, test_seal_rejects_dark_line);
     tcase_add_test(tc, test_angle_limit_takes_flat_face);
     tcase_add_test(tc, test_reach_takes_next);
     tcase_add_test(tc, test_collision_takes_next);
