@@ -180,7 +180,9 @@ static inline void grasp_params_default(grasp_params *p)
     s->max_tilt_deg = 95.0;
 
     s->reach_check = 1;
-    const double lo[3] = { 0.10, -0.90, -0.30 }, hi[3] = { 1.60, 0.90, 1.20 };
+    /* rapid/PncConfig.sys's pnc_ws_min / pnc_ws_max: a pose outside is
+     * NACKed by the robot, so it is not worth sending. */
+    const double lo[3] = { 0.25, -0.50, -0.05 }, hi[3] = { 0.95, 0.50, 0.70 };
     for (int a = 0; a < 3; a++) {
         s->ws_min_m[a] = lo[a];
         s->ws_max_m[a] = hi[a];

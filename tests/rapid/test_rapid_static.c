@@ -16,6 +16,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "perception_c/grasp_params.h"
 #include "protocol/wire.h"
 #include "sim_controller/world.h"
 
@@ -198,6 +199,14 @@ START_TEST(config_is_consistent_with_the_protocol)
     rapid_pers_xyz(cfg, "pos", "pnc_ws_max", hi);
     rapid_pers_xyz(cfg, "robtarget", "pnc_home_pose", home);
     for (int i = 0; i < 3; i++) ck_assert(lo[i] < hi[i]);
+    /* The perception's workspace box is the robot's: a grasp it would
+     * NACK is not offered (grasp_params.h, docs/parameters.md). */
+    grasp_params gp;
+    grasp_params_default(&gp);
+    for (int i = 0; i < 3; i++) {
+        ck_assert_double_eq_tol(gp.suction.ws_min_m[i] * 1000.0, lo[i], 1e-9);
+        ck_assert_double_eq_tol(gp.suction.ws_max_m[i] * 1000.0, hi[i], 1e-9);
+    }
     double safe_z = rapid_pers_num(cfg, "pnc_safe_z_mm");
     ck_assert(safe_z > lo[2] && safe_z < hi[2]);
     ck_assert(home[2] >= safe_z);
