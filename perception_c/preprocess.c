@@ -10,6 +10,10 @@
 #include "perception_c/cv_shim.h"
 #include "perception_c/status.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 struct preprocessor {
     preprocess_params p;
     int w, h;
@@ -43,36 +47,90 @@ void preprocess_destroy(preprocessor *pp)
     free(pp);
 }
 
-/* Median of the valid (non-zero) readings in the window; a pixel without a
- * reading stays without one. Ties in an even count take the upper middle. */
+/* Median of the valid (non-zero) readings in the window around (x, y); a
+ * pixel without a reading stays without one. Ties in an even count take
+ * the upper middle. */
+static float median_at(const float *src, int w, int h, int x, int y, int r)
+{
+    const size_t i = (size_t)y * w + x;
+    if (src[i] <= 0.0f) return 0.0f;
+    float win[25];
+    int n = 0;
+    for (int yy = y - r; yy <= y + r; yy++) {
+        if (yy < 0 || yy >= h) continue;
+        for (int xx = x - r; xx <= x + r; xx++) {
+            if (xx < 0 || xx >= w) continue;
+            float v = src[(size_t)yy * w + xx];
+            if (v <= 0.0f) continue;
+            int j = n++;
+            while (j > 0 && win[j - 1] > v) {
+                win[j] = win[j - 1];
+                j--;
+            }
+            win[j] = v;
+        }
+    }
+    return win[n / 2];
+}
+
+#if defined(__SSE2__)
+/* The median of nine, four pixels at a time: Paeth's 19 compare-exchanges
+ * (min and max, no branch). Where all nine readings are valid it is the
+ * fifth smallest, exactly what median_at's sort gives. */
+#define SORT2(a, b) do { const __m128 t_ = _mm_min_ps(a, b); b = _mm_max_ps(a, b); a = t_; } while (0)
+static inline __m128 median9_ps(__m128 p0, __m128 p1, __m128 p2, __m128 p3, __m128 p4, __m128 p5,
+                                __m128 p6, __m128 p7, __m128 p8)
+{
+    SORT2(p1, p2); SORT2(p4, p5); SORT2(p7, p8);
+    SORT2(p0, p1); SORT2(p3, p4); SORT2(p6, p7);
+    SORT2(p1, p2); SORT2(p4, p5); SORT2(p7, p8);
+    SORT2(p0, p3); SORT2(p5, p8); SORT2(p4, p7);
+    SORT2(p3, p6); SORT2(p1, p4); SORT2(p2, p5);
+    SORT2(p4, p7); SORT2(p4, p2); SORT2(p6, p4);
+    SORT2(p4, p2);
+    (void)p0; (void)p3; (void)p5; (void)p6; (void)p7; (void)p8;
+    return p4;
+}
+#undef SORT2
+#endif
+
 static void median_depth(const float *src, float *dst, int w, int h, int ksize)
 {
     const int r = ksize / 2;
-    float win[25];
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            const size_t i = (size_t)y * w + x;
-            if (src[i] <= 0.0f) {
-                dst[i] = 0.0f;
-                continue;
-            }
-            int n = 0;
-            for (int yy = y - r; yy <= y + r; yy++) {
-                if (yy < 0 || yy >= h) continue;
-                for (int xx = x - r; xx <= x + r; xx++) {
-                    if (xx < 0 || xx >= w) continue;
-                    float v = src[(size_t)yy * w + xx];
-                    if (v <= 0.0f) continue;
-                    int j = n++;
-                    while (j > 0 && win[j - 1] > v) {
-                        win[j] = win[j - 1];
-                        j--;
+#if defined(__SSE2__)
+    if (ksize == 3 && w >= 6 && h >= 3) {
+        /* Inside the borders, 4 pixels at a time when their 3x3 windows
+         * hold nine readings (most of a frame); else the sort. */
+        const __m128 zero = _mm_setzero_ps();
+        for (int y = 0; y < h; y++) {
+            int x = 0;
+            if (y >= 1 && y < h - 1) {
+                dst[(size_t)y * w] = median_at(src, w, h, 0, y, 1);
+                const float *a = src + (size_t)(y - 1) * w, *b = src + (size_t)y * w,
+                            *c = src + (size_t)(y + 1) * w;
+                for (x = 1; x + 4 <= w - 1; x += 4) {
+                    const __m128 v0 = _mm_loadu_ps(a + x - 1), v1 = _mm_loadu_ps(a + x), v2 = _mm_loadu_ps(a + x + 1);
+                    const __m128 v3 = _mm_loadu_ps(b + x - 1), v4 = _mm_loadu_ps(b + x), v5 = _mm_loadu_ps(b + x + 1);
+                    const __m128 v6 = _mm_loadu_ps(c + x - 1), v7 = _mm_loadu_ps(c + x), v8 = _mm_loadu_ps(c + x + 1);
+                    __m128 ok = _mm_and_ps(_mm_cmpgt_ps(v0, zero), _mm_cmpgt_ps(v1, zero));
+                    ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpgt_ps(v2, zero), _mm_cmpgt_ps(v3, zero)));
+                    ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpgt_ps(v4, zero), _mm_cmpgt_ps(v5, zero)));
+                    ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpgt_ps(v6, zero), _mm_cmpgt_ps(v7, zero)));
+                    ok = _mm_and_ps(ok, _mm_cmpgt_ps(v8, zero));
+                    if (_mm_movemask_ps(ok) == 15) {
+                        _mm_storeu_ps(dst + (size_t)y * w + x, median9_ps(v0, v1, v2, v3, v4, v5, v6, v7, v8));
+                    } else {
+                        for (int k = 0; k < 4; k++) dst[(size_t)y * w + x + k] = median_at(src, w, h, x + k, y, 1);
                     }
-                    win[j] = v;
                 }
             }
-            dst[i] = win[n / 2];
+            for (; x < w; x++) dst[(size_t)y * w + x] = median_at(src, w, h, x, y, 1);
         }
+        return;
+    }
+#endif
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) dst[(size_t)y * w + x] = median_at(src, w, h, x, y, r);
 }
 
 int preprocess_run(preprocessor *pp, const frame *in, frame *out)

@@ -481,6 +481,61 @@ START_TEST(preprocess_medians)
 }
 END_TEST
 
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* The depth median's fast path (nine readings, four pixels at a time)
+ * gives what the definition gives: the upper middle of the sorted valid
+ * readings of the window, 0 where there is no reading. A 37x23 frame
+ * with holes in its right part and readings from a narrow range (many ties), against a
+ * qsort written here. */
+START_TEST(preprocess_depth_median_matches_definition)
+{
+    const int w = 37, h = 23;
+    frame *f = frame_create(), *out = frame_create();
+    ck_assert_int_eq(frame_resize(f, w, h), 0);
+    unsigned seed = 12345;
+    for (int i = 0; i < w * h; i++) {
+        seed = seed * 1103515245u + 12345u;
+        unsigned r = (seed >> 16) & 0x7fff;
+        /* No holes left of x = 16 (the vector path runs there), 25 % right of it. */
+        f->depth_mm[i] = i % w >= 16 && r % 100 < 25 ? 0.0f : (float)(900 + r % 40);
+    }
+    memset(f->rgb, 0, (size_t)w * h * 3);
+    pnc_params P;
+    params_default(&P);
+    ck_assert_int_eq(P.preprocess.median_depth, 3);
+    preprocessor *pp = preprocess_create(w, h, &P.preprocess);
+    ck_assert_ptr_nonnull(pp);
+    ck_assert_int_eq(preprocess_run(pp, f, out), 0);
+    int fast = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            float win[9], want = 0;
+            int n = 0;
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    int xx = x + dx, yy = y + dy;
+                    if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+                    float v = f->depth_mm[yy * w + xx];
+                    if (v > 0) win[n++] = v;
+                }
+            if (f->depth_mm[y * w + x] > 0) {
+                qsort(win, (size_t)n, sizeof *win, cmp_float);
+                want = win[n / 2];
+            }
+            fast += n == 9;
+            ck_assert_float_eq(out->depth_mm[y * w + x], want);
+        }
+    ck_assert_int_gt(fast, 100);   /* the fast path was exercised */
+    preprocess_destroy(pp);
+    frame_destroy(f);
+    frame_destroy(out);
+}
+END_TEST
 
 int main(void)
 {
@@ -499,6 +554,7 @@ int main(void)
     tcase_add_test(tc, converted_joint_projects_onto_its_pixel);
     tcase_add_test(tc, garbage_skeletons);
     tcase_add_test(tc, preprocess_medians);
+    tcase_add_test(tc, preprocess_depth_median_matches_definition);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
