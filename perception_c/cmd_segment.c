@@ -57,8 +57,8 @@ int cmd_segment(int argc, char **argv)
     const pipeline_timing *tm = pipeline_timings(pl);
     printf("width=%d\nheight=%d\nsegments=%d\nignored_px=%d\nedges=%ld\nk=%.6g\n", f->width,
            f->height, st->n_segments, st->n_ignored_px, st->n_edges, st->k);
-    printf("load_ms=%.3f\npreprocess_ms=%.3f\nsegment_ms=%.3f\n", load_ms, tm->preprocess_ms,
-           tm->segment_ms);
+    printf("load_ms=%.3f\npreprocess_ms=%.3f\nsupport_ms=%.3f\nsegment_ms=%.3f\n", load_ms,
+           tm->preprocess_ms, tm->support_ms, tm->segment_ms);
     if (o.repeat > 0) {
         const frame *pf = pipeline_frame(pl);
         int32_t *labels = (int32_t *)pipeline_labels(pl);
