@@ -92,8 +92,9 @@ struct fh_segmenter {
     float    *pl[4];   /* w*h planes: weighted R G B D(mm) */
     uint16_t *keys;    /* w*h*ndir: every edge's key, in generation order */
     float    *valid;   /* w*h: 1 where depth is valid */
-    float    *scratch; /* w*h: the horizontal pass of the Gaussian */
-    float    *vblur;   /* w*h: the smoothed validity mask */
+    float    *ring;    /* (2 radius + 1) * w: rows after the horizontal pass */
+    float    *vring;   /* the same for the validity plane */
+    float    *vrow;    /* w: one row of the smoothed validity */
     float     kernel[2 * MAX_RADIUS + 1];
     float    *pad;     /* w + 2 MAX_RADIUS: one padded row */
     int       radius;  /* of the Gaussian kernel, 0 = no smoothing */
@@ -140,8 +141,9 @@ void fh_destroy(fh_segmenter *s)
     free(s->keys);
     free(s->idx);
     free(s->valid);
-    free(s->scratch);
-    free(s->vblur);
+    free(s->ring);
+    free(s->vring);
+    free(s->vrow);
     free(s->pad);
     free(s->pool);
     free(s->next_blk);
@@ -227,8 +229,10 @@ fh_segmenter *fh_create(int width, int height, const fh_params *p, char *err, si
         s->lut_cnt[m] = (uint8_t)c;
     }
     s->valid = malloc(n * sizeof(float));
-    s->scratch = malloc(n * sizeof(float));
-    s->vblur = malloc(n * sizeof(float));
+    const size_t ring_n = (size_t)(2 * s->radius + 1) * (size_t)s->w;
+    s->ring = malloc(ring_n * sizeof(float));
+    s->vring = malloc(ring_n * sizeof(float));
+    s->vrow = malloc((size_t)s->w * sizeof(float));
     s->pad = malloc(((size_t)s->w + 2 * MAX_RADIUS) * sizeof(float));
     s->pool = malloc(s->n_blocks * BLOCK * sizeof *s->pool);
     s->next_blk = malloc(s->n_blocks * sizeof *s->next_blk);
@@ -236,7 +240,7 @@ fh_segmenter *fh_create(int width, int height, const fh_params *p, char *err, si
     s->comp = malloc(n * sizeof *s->comp);
     s->nxt = malloc(n * sizeof *s->nxt);
     s->map = malloc(n * sizeof(int32_t));
-    if (!s->vblur || !s->pad || !s->valid || !s->scratch || !s->pool || !s->next_blk || !s->lab || !s->comp || !s->nxt ||
+    if (!s->ring || !s->vring || !s->vrow || !s->pad || !s->valid || !s->pool || !s->next_blk || !s->lab || !s->comp || !s->nxt ||
         !s->map)
         goto oom;
     if (p->scale == 0.5) {
@@ -288,28 +292,58 @@ static void conv_taps(const float *const *rows, const float *k, int r, float *ou
     }
 }
 
-/* Separable Gaussian of one w x h plane in place (scratch: w*h; pad: a row
- * of w + 2 radius). Rows are padded with their reflect-101 border, so every
- * tap is one straight pass along a row. */
-static void gaussian_plane(const fh_segmenter *s, float *img, float *scratch)
+/* The horizontal pass of one row (pad: a row of w + 2 radius): the row
+ * padded with its reflect-101 border, so every tap is one straight pass. */
+static void hpass_row(const fh_segmenter *s, const float *in, float *out)
 {
-    const int w = s->w, h = s->h, r = s->radius;
-    const float *k = s->kernel;
+    const int w = s->w, r = s->radius;
     float *pad = s->pad;
     const float *rows[2 * MAX_RADIUS + 1];
     for (int j = 0; j <= 2 * r; j++) rows[j] = pad + j;
-    for (int y = 0; y < h; y++) {           /* horizontal: img -> scratch */
-        const float *in = img + (size_t)y * w;
-        memcpy(pad + r, in, (size_t)w * sizeof *pad);
-        for (int x = 1; x <= r; x++) {
-            pad[r - x] = in[reflect101(-x, w)];
-            pad[r + w - 1 + x] = in[reflect101(w - 1 + x, w)];
-        }
-        conv_taps(rows, k, r, scratch + (size_t)y * w, w);
+    memcpy(pad + r, in, (size_t)w * sizeof *pad);
+    for (int x = 1; x <= r; x++) {
+        pad[r - x] = in[reflect101(-x, w)];
+        pad[r + w - 1 + x] = in[reflect101(w - 1 + x, w)];
     }
-    for (int y = 0; y < h; y++) {           /* vertical: scratch -> img */
-        for (int j = 0; j <= 2 * r; j++) rows[j] = scratch + (size_t)reflect101(y + j - r, h) * w;
-        conv_taps(rows, k, r, img + (size_t)y * w, w);
+    conv_taps(rows, s->kernel, r, out, w);
+}
+
+/* The separable Gaussian of a w x h plane, in place and streamed: rows
+ * pass horizontally into a ring of 2 radius + 1 rows, and output row y is
+ * made as soon as row y + radius has passed, so the plane is read once and
+ * written once instead of going through a w x h scratch (the planes'
+ * memory traffic was most of step 1). In place is safe: row y is written
+ * after every row up to y + radius was read. The rows a reflect-101
+ * window needs all lie within radius of y, so the ring holds them.
+ *
+ * With norm (the validity plane V), the same for V alongside, and the
+ * output is the normalised convolution blur(img) / blur(V) where V is 1,
+ * 0 elsewhere; V itself is left as it is. */
+static void gaussian_plane(fh_segmenter *s, float *img, const float *norm)
+{
+    const int w = s->w, h = s->h, r = s->radius, L = 2 * r + 1;
+    const float *k = s->kernel;
+    const float *rows[2 * MAX_RADIUS + 1], *vrows[2 * MAX_RADIUS + 1];
+    int next = 0;
+    for (int y = 0; y < h; y++) {
+        const int need = y + r < h ? y + r : h - 1;
+        for (; next <= need; next++) {
+            hpass_row(s, img + (size_t)next * w, s->ring + (size_t)(next % L) * w);
+            if (norm) hpass_row(s, norm + (size_t)next * w, s->vring + (size_t)(next % L) * w);
+        }
+        for (int j = 0; j <= 2 * r; j++) {
+            const size_t slot = (size_t)(reflect101(y + j - r, h) % L) * w;
+            rows[j] = s->ring + slot;
+            vrows[j] = s->vring + slot;
+        }
+        float *out = img + (size_t)y * w;
+        conv_taps(rows, k, r, out, w);
+        if (norm) {
+            conv_taps(vrows, k, r, s->vrow, w);
+            const float *v = norm + (size_t)y * w;
+            for (int x = 0; x < w; x++)
+                out[x] = v[x] > 0.0f && s->vrow[x] > 0.0f ? out[x] / s->vrow[x] : 0.0f;
+        }
     }
 }
 
@@ -363,15 +397,9 @@ static void build_planes(fh_segmenter *s, const uint8_t *rgb, const float *depth
             }
     }
     if (s->radius > 0) {
-        for (int c = 0; c < 3; c++) gaussian_plane(s, s->pl[c], s->scratch);
-        if (s->use_depth) {
-            /* Normalised convolution: blur(d v) / blur(v) where v = 1. */
-            gaussian_plane(s, D, s->scratch);
-            memcpy(s->vblur, V, n * sizeof *V);
-            gaussian_plane(s, s->vblur, s->scratch);
-            for (size_t i = 0; i < n; i++)
-                D[i] = V[i] > 0.0f && s->vblur[i] > 0.0f ? D[i] / s->vblur[i] : 0.0f;
-        }
+        for (int c = 0; c < 3; c++) gaussian_plane(s, s->pl[c], NULL);
+        /* Depth by normalised convolution: blur(d v) / blur(v) where v = 1. */
+        if (s->use_depth) gaussian_plane(s, D, V);
     }
 }
 
