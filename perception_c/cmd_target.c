@@ -17,8 +17,10 @@ static void usage(FILE *out)
           "hit_robot_m=, bbox=; writes DIR/labels.png, DIR/segments.png and\n"
           "DIR/target.png (ray, hit, segment and its box drawn).\n"
           "  --target-pixel u,v    use this pixel instead of the skeleton\n"
-          "  --ray elbow|eye|arm   elbow-wrist ray (thesis), head-fingertip ray, or the\n"
-          "                        line fitted through the arm's joints\n"
+          "  --ray elbow|eye|arm|arm_depth\n"
+          "                        elbow-wrist ray (thesis), head-fingertip ray, the\n"
+          "                        line fitted through the arm's joints, or the axis\n"
+          "                        of the arm's own depth points (default)\n"
           "  --skeleton-frame N    frame of skeleton.skeleton to use (default 0)\n",
           out);
     cli_print_common_help(out);
@@ -55,10 +57,12 @@ int cmd_target(int argc, char **argv)
     printf("segments=%d\npreprocess_ms=%.3f\nsegment_ms=%.3f\ntarget_ms=%.3f\n",
            pipeline_stats(pl)->n_segments, tm->preprocess_ms, tm->segment_ms, tm->target_ms);
     if (rc) goto done;
-    static const char *const ray_names[] = { "elbow", "eye", "arm" };
+    static const char *const ray_names[] = { "elbow", "eye", "arm", "arm_depth" };
     printf("ray=%s\nsegment=%d\np_raw=%zu\np_extended=%zu\nhit_px=%d,%d\n",
            r.ray_kind == TARGET_FROM_PIXEL ? "pixel" : ray_names[r.ray_kind], r.segment, r.n_raw,
            r.n_extended, r.hit_u, r.hit_v);
+    if (r.ray_note[0]) printf("ray_note=%s\n", r.ray_note);
+    if (r.ray_kind == TARGET_RAY_ARM_DEPTH) printf("arm_points=%d\n", r.arm_points);
     printf("hit_cam_m=%.4f,%.4f,%.4f\nhit_robot_m=%.4f,%.4f,%.4f\nbbox=%d,%d,%d,%d\n",
            r.hit_cam[0], r.hit_cam[1], r.hit_cam[2], r.hit_robot[0], r.hit_robot[1],
            r.hit_robot[2], r.bbox[0], r.bbox[1], r.bbox[2], r.bbox[3]);

@@ -5,7 +5,7 @@
 
 PERCEPTION_SRC := perception_c/status.c perception_c/calib.c perception_c/params.c \
   perception_c/skeleton.c perception_c/frame.c perception_c/preprocess.c \
-  perception_c/fh.c perception_c/support.c perception_c/target.c perception_c/pipeline.c perception_c/draw.c \
+  perception_c/fh.c perception_c/support.c perception_c/arm_depth.c perception_c/target.c perception_c/pipeline.c perception_c/draw.c \
   perception_c/cli.c perception_c/cv_shim.cpp
 PERCEPTION_LIB := $(BUILD)/lib/libpnc_perception.a
 $(PERCEPTION_LIB): $(call objs,$(PERCEPTION_SRC))
@@ -22,7 +22,7 @@ $(BUILD)/bin/pnc-perceive: $(call objs,$(PERCEIVE_SRC)) $(RUN_LIB) $(GRASP_LIB) 
 	@mkdir -p $(@D)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $^ $(RUN_LINK) $(GRASP_LINK) $(PERCEPTION_LINK)
 
-PERCEPTION_TESTS := test_fh test_frame test_target test_support
+PERCEPTION_TESTS := test_fh test_frame test_target test_support test_arm_depth
 TESTS += $(addprefix $(BUILD)/tests/,$(PERCEPTION_TESTS))
 $(BUILD)/tests/test_fh: $(call objs,tests/perception/test_fh.c tests/perception/testdata.c) \
     $(XIMGPROC_SHIM_OBJ) $(PERCEPTION_LIB)
@@ -31,6 +31,7 @@ $(BUILD)/tests/test_frame: $(call objs,tests/perception/test_frame.c tests/perce
 $(BUILD)/tests/test_target: $(call objs,tests/perception/test_target.c tests/perception/testdata.c) \
     $(PERCEPTION_LIB)
 $(BUILD)/tests/test_support: $(call objs,tests/perception/test_support.c) $(PERCEPTION_LIB)
+$(BUILD)/tests/test_arm_depth: $(call objs,tests/perception/test_arm_depth.c) $(PERCEPTION_LIB)
 $(addprefix $(BUILD)/tests/,$(PERCEPTION_TESTS)):
 	@mkdir -p $(@D)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $^ $(LIBS_CHECK) $(PERCEPTION_LINK)

@@ -37,8 +37,10 @@ void params_default(pnc_params *p)
     p->fh.scale = 1.0;
     p->fh.missing_depth_mm = 100;
 
-    p->target.ray = TARGET_RAY_ARM_FIT;   /* 0.885 vs 0.705 target_correct_rate (pnc-eval, 200 scenes) */
+    p->target.ray = TARGET_RAY_ARM_DEPTH;   /* docs/perception.md: 0.95 vs 0.885 (arm) target_correct_rate, select nearest */
     p->target.ray_radius_m = 0.05;
+    p->target.select = TARGET_SELECT_ANGLE;   /* with arm_depth: 0.975 vs 0.95 (nearest) */
+    p->target.select_cone_deg = 3;
     p->target.min_lambda_m = 0.0;
     p->target.body_radius_m = 0.09;
     p->target.hand_radius_m = 0.07;
@@ -47,6 +49,16 @@ void params_default(pnc_params *p)
     p->target.skeleton_frame = 0;
     p->target.body_segment_frac = 0.5;
     p->target.miss_cone_deg = 8;
+    p->target.arm_gather_radius_m = 0.12;
+    p->target.arm_torso_radius_m = 0.16;
+    p->target.arm_tube_radius_m = 0.06;
+    p->target.arm_gap_m = 0.03;
+    p->target.arm_taper_ratio = 1.5;
+    p->target.arm_iterations = 4;
+    p->target.arm_min_points = 150;
+    p->target.arm_min_length_m = 0.15;
+    p->target.arm_max_dev_deg = 20;
+    p->target.arm_section_fit = 1;
 
     p->support.enable = 1;
     p->support.max_planes = 2;
@@ -81,7 +93,8 @@ typedef struct {
 } key_def;
 
 static const char *const small_names[] = { "ignore", "merge", NULL };
-static const char *const ray_names[] = { "elbow", "eye", "arm", NULL };
+static const char *const ray_names[] = { "elbow", "eye", "arm", "arm_depth", NULL };
+static const char *const select_names[] = { "nearest", "angle", NULL };
 
 #define PP(f) offsetof(pnc_params, preprocess.f)
 #define FH(f) offsetof(pnc_params, fh.f)
@@ -111,8 +124,10 @@ static const key_def keys[] = {
     { "fh", "scale", K_DOUBLE, FH(scale), 0.5, 1, NULL },
     { "fh", "missing_depth_mm", K_DOUBLE, FH(missing_depth_mm), 0, 100000, NULL },
 
-    { "target", "ray", K_ENUM, TG(ray), 0, 2, ray_names },
+    { "target", "ray", K_ENUM, TG(ray), 0, 3, ray_names },
     { "target", "ray_radius_m", K_DOUBLE, TG(ray_radius_m), 0.001, 1, NULL },
+    { "target", "select", K_ENUM, TG(select), 0, 1, select_names },
+    { "target", "select_cone_deg", K_DOUBLE, TG(select_cone_deg), 0, 45, NULL },
     { "target", "min_lambda_m", K_DOUBLE, TG(min_lambda_m), 0, 10, NULL },
     { "target", "body_radius_m", K_DOUBLE, TG(body_radius_m), 0, 1, NULL },
     { "target", "hand_radius_m", K_DOUBLE, TG(hand_radius_m), 0, 1, NULL },
@@ -121,6 +136,16 @@ static const key_def keys[] = {
     { "target", "skeleton_frame", K_INT, TG(skeleton_frame), 0, 100000000, NULL },
     { "target", "body_segment_frac", K_DOUBLE, TG(body_segment_frac), 0, 1, NULL },
     { "target", "miss_cone_deg", K_DOUBLE, TG(miss_cone_deg), 0, 45, NULL },
+    { "target", "arm_gather_radius_m", K_DOUBLE, TG(arm_gather_radius_m), 0.01, 1, NULL },
+    { "target", "arm_torso_radius_m", K_DOUBLE, TG(arm_torso_radius_m), 0, 1, NULL },
+    { "target", "arm_tube_radius_m", K_DOUBLE, TG(arm_tube_radius_m), 0.005, 1, NULL },
+    { "target", "arm_gap_m", K_DOUBLE, TG(arm_gap_m), 0.005, 0.5, NULL },
+    { "target", "arm_taper_ratio", K_DOUBLE, TG(arm_taper_ratio), 0, 10, NULL },
+    { "target", "arm_iterations", K_INT, TG(arm_iterations), 0, 50, NULL },
+    { "target", "arm_min_points", K_INT, TG(arm_min_points), 3, 1000000, NULL },
+    { "target", "arm_min_length_m", K_DOUBLE, TG(arm_min_length_m), 0, 2, NULL },
+    { "target", "arm_max_dev_deg", K_DOUBLE, TG(arm_max_dev_deg), 0, 90, NULL },
+    { "target", "arm_section_fit", K_INT, TG(arm_section_fit), 0, 1, NULL },
     { "support", "enable", K_INT, SU(enable), 0, 1, NULL },
     { "support", "max_planes", K_INT, SU(max_planes), 1, 4, NULL },
     { "support", "sample_step", K_INT, SU(sample_step), 1, 64, NULL },

@@ -7,10 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "perception_c/arm_depth.h"
 #include "perception_c/status.h"
 
 struct target_finder {
     int w, h;
+    arm_depth *arm;            /* the arm_depth ray's fitter */
     target_point *raw, *ext;   /* w*h each */
     int32_t *valid_count;      /* w*h+1: valid-depth pixels per label */
 };
@@ -26,7 +28,8 @@ target_finder *target_create(int width, int height)
     t->raw = malloc(n * sizeof *t->raw);
     t->ext = malloc(n * sizeof *t->ext);
     t->valid_count = malloc((n + 1) * sizeof *t->valid_count);
-    if (!t->raw || !t->ext || !t->valid_count) {
+    t->arm = arm_depth_create(width, height);
+    if (!t->raw || !t->ext || !t->valid_count || !t->arm) {
         target_destroy(t);
         return NULL;
     }
@@ -39,6 +42,7 @@ void target_destroy(target_finder *t)
     free(t->raw);
     free(t->ext);
     free(t->valid_count);
+    arm_depth_destroy(t->arm);
     free(t);
 }
 
@@ -102,6 +106,11 @@ static int is_support(const target_finder *t, int32_t label, long total, const t
 }
 
 #define TARGET_MAX_REJECT 4
+/* select = angle ranks a candidate outside the select cone by this plus its
+ * squared tangent: after every candidate inside (their key, a squared
+ * distance in m^2 within ray_radius_m of a ray in a frame of at most a few
+ * metres, is far below it). */
+#define SELECT_OUTSIDE 1e6
 
 static int rejected(const int32_t *reject, int n, int32_t l)
 {
@@ -222,8 +231,8 @@ static const char *joint_name(int j)
  * ElbowLeft, WristLeft, HandLeft and HandTipLeft (the hand joints count a
  * quarter: Kinect's hand-tip noise is about twice the others'). Its
  * direction is the largest eigenvector of the weighted scatter (power
- * iteration from shoulder->tip, which it is close to), turned toward the
- * tip; its origin is the line's point nearest the tip. A whole arm is a
+ * iteration from shoulder->tip, which it is close to: arm_principal_axis),
+ * turned toward the tip; its origin is the line's point nearest the tip. A whole arm is a
  * longer, better averaged baseline than the forearm. */
 static int arm_ray(const skel_body *b, const target_params *p, double o[3], double d[3])
 {
@@ -246,16 +255,7 @@ static int arm_ray(const skel_body *b, const target_params *p, double o[3], doub
     }
     const double *tip = b->joints[SKEL_HAND_TIP_LEFT].cam, *sh = b->joints[SKEL_SHOULDER_LEFT].cam;
     double x[3] = { tip[0] - sh[0], tip[1] - sh[1], tip[2] - sh[2] };
-    double lx = sqrt(dot3(x, x));
-    if (!(lx > 1e-6)) return SKEL_HAND_TIP_LEFT;
-    for (int k = 0; k < 3; k++) x[k] /= lx;
-    for (int it = 0; it < 100; it++) {
-        double y[3];
-        for (int i = 0; i < 3; i++) y[i] = C[i][0] * x[0] + C[i][1] * x[1] + C[i][2] * x[2];
-        double ly = sqrt(dot3(y, y));
-        if (!(ly > 1e-12)) return SKEL_HAND_TIP_LEFT;
-        for (int i = 0; i < 3; i++) x[i] = y[i] / ly;
-    }
+    if (!(sqrt(dot3(x, x)) > 1e-6) || arm_principal_axis(C, x)) return SKEL_HAND_TIP_LEFT;
     double tc[3] = { tip[0] - c[0], tip[1] - c[1], tip[2] - c[2] };
     if (dot3(x, tc) < 0)
         for (int i = 0; i < 3; i++) x[i] = -x[i];
@@ -326,7 +326,9 @@ int target_from_skeleton(target_finder *t, const frame *f, const int32_t *labels
         }
     }
     double o[3], d[3];
-    int kind = p->ray;
+    /* arm_depth starts from the joints' arm line and refines it. */
+    const int want_depth = p->ray == TARGET_RAY_ARM_DEPTH;
+    int kind = want_depth ? TARGET_RAY_ARM_FIT : p->ray;
     int missing = make_ray(b, kind, p, o, d);
     if (missing >= 0) {
         int other = kind == TARGET_RAY_ELBOW_WRIST ? TARGET_RAY_EYE_FINGER : TARGET_RAY_ELBOW_WRIST;
@@ -342,7 +344,21 @@ int target_from_skeleton(target_finder *t, const frame *f, const int32_t *labels
                      other == TARGET_RAY_EYE_FINGER ? "eye-finger" : "elbow-wrist");
             return PNC_E_NO_ARM;
         }
+        snprintf(r->ray_note, sizeof r->ray_note, "%s not tracked: the %s ray", joint_name(missing),
+                 other == TARGET_RAY_EYE_FINGER ? "eye-finger" : "elbow-wrist");
         kind = other;
+    }
+    if (want_depth && kind == TARGET_RAY_ARM_FIT) {
+        arm_depth_fit fit;
+        char why[128];
+        if (arm_depth_fit_ray(t->arm, f, support, b, p, d, &fit, why, sizeof why) == 0) {
+            memcpy(o, fit.origin, sizeof o);
+            memcpy(d, fit.dir, sizeof d);
+            kind = TARGET_RAY_ARM_DEPTH;
+            r->arm_points = fit.points;
+        } else {
+            snprintf(r->ray_note, sizeof r->ray_note, "%s: the arm joints' line", why);
+        }
     }
     r->ray_kind = kind;
     memcpy(r->ray_origin_cam, o, sizeof o);
@@ -351,7 +367,9 @@ int target_from_skeleton(target_finder *t, const frame *f, const int32_t *labels
     const long total = count_segments(t, f, labels);
     const double rr2 = p->ray_radius_m * p->ray_radius_m;
     const size_t n = (size_t)t->w * t->h;
-    double best_d2, best_lambda = 0, bg_d2, bg_lambda = 0;
+    double best_key, best_lambda = 0, bg_d2, bg_lambda = 0;
+    const int by_angle = p->select == TARGET_SELECT_ANGLE;
+    const double ts = tan(p->select_cone_deg * M_PI / 180.0), tan2_select = ts * ts;
     long best_i, bg_i = -1, n_background;
     /* The miss cone (miss_cone_deg): the point of smallest angle to the ray. */
     const double tc = tan(p->miss_cone_deg * M_PI / 180.0);
@@ -363,7 +381,7 @@ int target_from_skeleton(target_finder *t, const frame *f, const int32_t *labels
     int32_t reject[TARGET_MAX_REJECT];
     int n_reject = 0;
     for (;;) {
-        best_d2 = bg_d2 = cone_a2 = INFINITY;
+        best_key = bg_d2 = cone_a2 = INFINITY;
         best_i = bg_i = cone_i = -1;
         n_background = 0;
         for (int y = 0; y < t->h; y++)
@@ -393,7 +411,12 @@ int target_from_skeleton(target_finder *t, const frame *f, const int32_t *labels
                     cone_i = (long)i;
                     continue;
                 }
-                if (d2 >= best_d2 && d2 >= bg_d2) continue;
+                /* What ranks the candidates: the distance from the fingertip
+                 * (thesis), or with select = angle that distance within the
+                 * select cone, and past it the angle to the ray. */
+                double a2 = perp2 / (lam * lam);
+                double key = !by_angle || a2 <= tan2_select ? d2 : SELECT_OUTSIDE + a2;
+                if (key >= best_key && d2 >= bg_d2) continue;
                 if (target_inside_body(b, p, q)) continue;
                 int32_t l = labels[i];
                 if (rejected(reject, n_reject, l)) continue;
@@ -406,8 +429,8 @@ int target_from_skeleton(target_finder *t, const frame *f, const int32_t *labels
                     }
                     continue;
                 }
-                if (d2 >= best_d2) continue;
-                best_d2 = d2;
+                if (key >= best_key) continue;
+                best_key = key;
                 best_lambda = lam;
                 best_i = (long)i;
             }

@@ -9,14 +9,18 @@
  * not on a pixel of a support plane (support.h: the table or floor found
  * by RANSAC) and not in a support segment (more than support_fraction of
  * the valid pixels: the older rule, the fallback when no plane is found).
- * The candidate nearest the
- * fingertip is the hit; its segment is the target, unless the segment lies
+ * The hit is the candidate
+ * nearest the fingertip (select = nearest, the thesis) or, with select =
+ * angle, the nearest within select_cone_deg of the ray, else the one of
+ * smallest angle to it; its segment is the target, unless the segment lies
  * mostly in the body's capsules away from the hands (body_segment_frac: a
  * finger the body model missed, joined with its arm), when the next
  * candidate is taken. With miss_cone_deg, a cylinder holding only
  * background gives way to the non-support point of smallest angle to the
  * ray. The third ray kind, arm, is the least-squares line through the five
- * joints of the left arm. A clicked pixel
+ * joints of the left arm; the fourth, arm_depth, the axis of that arm's own
+ * depth points (arm_depth.h), starting at their hand end, with the arm
+ * line as its fallback. A clicked pixel
  * replaces the ray by the camera ray through that pixel (the hit is the
  * pixel itself).
  *
@@ -45,7 +49,11 @@ typedef struct {
 
 typedef struct {
     int    segment;            /* label of the target segment (>= 1) */
-    int    ray_kind;           /* enum target_ray_kind, or TARGET_FROM_PIXEL */
+    int    ray_kind;           /* enum target_ray_kind, or TARGET_FROM_PIXEL: the
+                                  ray used, after any fallback */
+    char   ray_note[160];      /* why the asked-for ray was not used (a joint not
+                                  tracked, too few arm points), or empty */
+    int    arm_points;         /* ray arm_depth: depth points of the arm's fit */
     double ray_origin_cam[3];  /* fingertip (or camera centre), metres */
     double ray_dir_cam[3];     /* unit */
     int    hit_u, hit_v;       /* the hit pixel */

@@ -66,6 +66,7 @@ static void params_thesis(pnc_params *p)
     p->target.min_lambda_m = -100;
     p->target.support_fraction = 1.0;
     p->target.ray = TARGET_RAY_ELBOW_WRIST;   /* Figure 18's ray */
+    p->target.select = TARGET_SELECT_NEAREST; /* and its rule: the point nearest the fingertip */
     p->target.miss_cone_deg = 0;
     p->support.enable = 0;
 }

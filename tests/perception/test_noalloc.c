@@ -114,6 +114,34 @@ START_TEST(second_frame_allocates_nothing)
     target_from_pixel(tf, pre, labels, NULL, 440, 160, &P.target, &r, err, sizeof err);
     counting = 0;
     ck_assert_msg(allocations == 0, "preprocess + target: %ld allocations", allocations);
+    /* The skeleton's rays, the arm_depth fit (arm_depth.c) among them: an
+     * arm's joints laid on the frame's surface, so that its points are
+     * gathered and fitted. The carpet is no arm: the fit runs to its end
+     * (sections, checks) and is then refused for its deviation from the
+     * joints, which keeps the joint ray: both paths are counted. */
+    pre->has_skeleton = 1;
+    pre->skel.n_bodies = 1;
+    memset(&pre->skel.bodies[0], 0, sizeof pre->skel.bodies[0]);
+    static const int arm[5] = { SKEL_SHOULDER_LEFT, SKEL_ELBOW_LEFT, SKEL_WRIST_LEFT,
+                                SKEL_HAND_LEFT, SKEL_HAND_TIP_LEFT };
+    for (int j = 0; j < 5; j++) {
+        int u = 200 + 40 * j, v = 200;
+        float z = pre->depth_mm[(size_t)v * w + u];
+        skel_joint *jt = &pre->skel.bodies[0].joints[arm[j]];
+        frame_backproject(pre, u, v, z > 0 ? z : 1000.0f, jt->cam);
+        jt->tracking = SKEL_TRACKED;
+    }
+    pre->skel.bodies[0].joints[SKEL_HEAD] = pre->skel.bodies[0].joints[SKEL_SHOULDER_LEFT];
+    ck_assert_int_eq(P.target.ray, TARGET_RAY_ARM_DEPTH);
+    target_from_skeleton(tf, pre, labels, NULL, &P.target, &r, err, sizeof err);
+    ck_assert_int_eq(r.ray_kind, TARGET_RAY_ARM_FIT);
+    ck_assert_msg(strstr(r.ray_note, "deg from the joints'") != NULL, "%s", r.ray_note);
+    counting = 1;
+    allocations = 0;
+    target_from_skeleton(tf, pre, labels, NULL, &P.target, &r, err, sizeof err);
+    counting = 0;
+    ck_assert_msg(allocations == 0, "target from the skeleton: %ld allocations", allocations);
+    pre->has_skeleton = 0;
     /* The pipeline object: the same on its second frame. */
     pipeline *pl = pipeline_create(&P);
     ck_assert_int_eq(pipeline_segment(pl, raw, err, sizeof err), 0);

@@ -335,6 +335,7 @@ START_TEST(pointing_selects_the_ball_not_the_arm)
      * fingers on the ray are what is "pointed at" — the scene does test E7. */
     P.target.body_radius_m = 0;
     P.target.hand_radius_m = 0;
+    P.target.select = TARGET_SELECT_NEAREST;   /* and its rule: nearest the fingertip */
     rc = run_target(&sc, &P, &r, &pl);
     ck_assert_int_eq(rc, 0);
     ck_assert_int_eq(sc.mat[r.hit_v * W + r.hit_u], M_ARM);
