@@ -152,13 +152,14 @@ static int command(run_ctx *c, wire_msg *cmd, wire_msg *result, double confirm_m
 
 static void publish_pointing(run_ctx *c, const target_result *t, int ok, const char *failure)
 {
-    static const char *kinds[] = { "elbow-wrist", "eye-finger" };
+    static const char *kinds[] = { "elbow-wrist", "eye-finger", "arm", "arm-depth" };
     pnc_pointing_t m;
     memset(&m, 0, sizeof m);
     m.utime = telemetry_utime();
     m.frame = c->frame_index;
     m.ok = ok;
-    m.ray = (char *)(t->ray_kind == TARGET_RAY_EYE_FINGER ? kinds[1] : kinds[0]);
+    m.ray = (char *)(t->ray_kind >= 0 && t->ray_kind <= TARGET_RAY_ARM_DEPTH ? kinds[t->ray_kind]
+                                                                              : kinds[0]);
     memcpy(m.origin, t->ray_origin_cam, sizeof m.origin);
     memcpy(m.direction, t->ray_dir_cam, sizeof m.direction);
     m.steadiness_deg = c->gi.steadiness_deg;
