@@ -30,6 +30,10 @@ static void scene_init(scene *s)
     synth_init(&s->ext, CAP);
     synth_init(&s->obst, CAP);
     grasp_params_default(&s->p);
+    /* The synthetic box sits 1 m out, beyond the robot's own workspace
+     * box (0.95 m, rapid/PncConfig.sys): these tests are about the grasp
+     * logic, not the cell, so the box is widened to hold it. */
+    s->p.suction.ws_max_m[0] = 1.20;
     s->g = grasp_ctx_create(CAP);
     s->rng = 17;
     ck_assert_ptr_nonnull(s->g);
