@@ -525,7 +525,7 @@ static inline unsigned select8(const uint16_t *key, const int32_t *la, const int
     if (left >= 8) {
         const __m128i k = _mm_loadu_si128((const __m128i *)key);
         /* Keys < 2^15, so the signed compares order them. */
-        __m128i in = _mm_and_si128(_mm_cmpgt_epi16(k, _mm_set1_epi16((short)(lo - 1))),
+        __m128i in = _mm_and_si128(_mm_cmpgt_epi16(k, _mm_set1_epi16(lo == 0 ? (short)-1 : (short)(lo - 1))),
                                    _mm_cmplt_epi16(k, _mm_set1_epi16((short)(hi > 32767 ? 32767 : hi))));
         if (filter) {
             const __m128i s0 = _mm_cmpeq_epi32(_mm_loadu_si128((const __m128i *)la),
