@@ -278,16 +278,22 @@ static int ref_find(int *parent, int x)
  * down edges (fh.h's generation order), weighted by ref_quantised_weight,
  * sorted by weight with qsort (ties in that order), simple union-find,
  * then small segments (merge or ignore), labels in raster order. */
-static void reference_fh(const uint8_t *rgb, int w, int h, float k, int min_size, int merge,
-                         int32_t *labels)
+static void reference_fh_nb(const uint8_t *rgb, int w, int h, int nb, float k, int min_size, int merge,
+                            int32_t *labels)
 {
+    /* The forward half of each neighbourhood, in fh.c's order. */
+    static const int n4[2][2] = { { 1, 0 }, { 0, 1 } };
+    static const int n8[4][2] = { { 1, 0 }, { -1, 1 }, { 0, 1 }, { 1, 1 } };
+    static const int n24[12][2] = { { 1, 0 },  { 2, 0 },  { -2, 1 }, { -1, 1 }, { 0, 1 },  { 1, 1 },
+                                    { 2, 1 },  { -2, 2 }, { -1, 2 }, { 0, 2 },  { 1, 2 },  { 2, 2 } };
+    const int(*dir)[2] = nb == 4 ? n4 : nb == 8 ? n8 : n24;
     int n = w * h, ne = 0;
-    ref_edge *e = malloc((size_t)n * 2 * sizeof *e);
+    ref_edge *e = malloc((size_t)n * (size_t)(nb / 2) * sizeof *e);
     for (int y = 0; y < h; y++)
-        for (int d = 0; d < 2; d++)
+        for (int d = 0; d < nb / 2; d++)
             for (int x = 0; x < w; x++) {
-                int x2 = x + (d == 0), y2 = y + (d == 1);
-                if (x2 >= w || y2 >= h) continue;
+                int x2 = x + dir[d][0], y2 = y + dir[d][1];
+                if (x2 < 0 || x2 >= w || y2 >= h) continue;
                 int a = y * w + x, b = y2 * w + x2;
                 float dr = (float)rgb[3 * a] - rgb[3 * b], dg = (float)rgb[3 * a + 1] - rgb[3 * b + 1],
                       db = (float)rgb[3 * a + 2] - rgb[3 * b + 2];
@@ -335,6 +341,12 @@ static void reference_fh(const uint8_t *rgb, int w, int h, float k, int min_size
     free(map);
 }
 
+static void reference_fh(const uint8_t *rgb, int w, int h, float k, int min_size, int merge,
+                         int32_t *labels)
+{
+    reference_fh_nb(rgb, w, h, 4, k, min_size, merge, labels);
+}
+
 /* Blocky random colour image with noise: many regions, many equal
  * weights (ties) and many distinct ones. */
 static void random_image(unsigned seed, int w, int h, uint8_t *rgb)
@@ -378,6 +390,40 @@ START_TEST(four_neighbours_equal_reference)
                                   seed, ks[t], mins[t], merge, i, l[i], ref[i]);
                 free(l);
             }
+    }
+}
+END_TEST
+
+/* The 8 and 24 neighbourhoods run in weight stages that drop the edges
+ * already inside a component before sorting them (fh.c): the partition
+ * must still be the plain algorithm's, pixel for pixel. */
+START_TEST(staged_neighbourhoods_equal_reference)
+{
+    const int w = 48, h = 36;
+    uint8_t rgb[48 * 36 * 3];
+    int32_t ref[48 * 36];
+    const float ks[2] = { 100, 600 };
+    const int nbs[2] = { 8, 24 };
+    for (unsigned seed = 5; seed <= 7; seed++) {
+        random_image(seed, w, h, rgb);
+        for (int q = 0; q < 2; q++)
+            for (int t = 0; t < 2; t++)
+                for (int merge = 0; merge <= 1; merge++) {
+                    fh_params p = base_params();
+                    p.neighbors = nbs[q];
+                    p.weights[0] = p.weights[1] = p.weights[2] = 1;
+                    p.weights[3] = 0;
+                    p.sigma = 0;
+                    p.k = ks[t];
+                    p.min_size = 20;
+                    p.small = merge ? FH_SMALL_MERGE : FH_SMALL_IGNORE;
+                    int32_t *l = run_fh(&p, w, h, rgb, NULL, NULL);
+                    reference_fh_nb(rgb, w, h, nbs[q], ks[t], 20, merge, ref);
+                    for (int i = 0; i < w * h; i++)
+                        ck_assert_msg(l[i] == ref[i], "seed %u nb %d k %g merge %d: pixel %d: %d vs %d", seed,
+                                      nbs[q], ks[t], merge, i, l[i], ref[i]);
+                    free(l);
+                }
     }
 }
 END_TEST
@@ -472,6 +518,7 @@ int main(void)
     tcase_add_test(tc, auto_k_is_factor_times_mean_weight);
     tcase_add_test(tc, bad_parameters_are_refused);
     tcase_add_test(tc, four_neighbours_equal_reference);
+    tcase_add_test(tc, staged_neighbourhoods_equal_reference);
     tcase_add_test(tc, deterministic);
     tcase_add_test(tc, adjusted_rand_index_values);
     tcase_add_test(tc, ximgproc_equivalence_on_real_frames);
