@@ -67,6 +67,14 @@ int grasp_params_check(const grasp_params *p, char *err, size_t err_len)
     CHECK(s->centre_horizontal == 0 || s->centre_horizontal == 1, "suction.centre_horizontal must be 0 or 1");
     CHECK(s->seal_spread_max_m >= 0.0 && s->seal_spread_max_m < 0.1, "suction.seal_spread_max_m must be in [0, 0.1)");
     CHECK(s->seal_press_m >= 0.0 && s->seal_press_m < 0.05, "suction.seal_press_m must be in [0, 0.05)");
+    CHECK(s->seal_fit_disc == 0 || s->seal_fit_disc == 1, "suction.seal_fit_disc must be 0 or 1");
+    CHECK(s->seal_rms_quadric == 0 || s->seal_rms_quadric == 1, "suction.seal_rms_quadric must be 0 or 1");
+    CHECK(s->seal_fit_iters >= 0 && s->seal_fit_iters <= 5, "suction.seal_fit_iters must be in [0, 5]");
+    CHECK(s->seal_fit_outer >= 0.0 && s->seal_fit_outer <= 3.0, "suction.seal_fit_outer must be in [0, 3]");
+    CHECK(s->seal_fit_outlier_k >= 0.0, "suction.seal_fit_outlier_k must be >= 0");
+    CHECK(s->seal_fit_refine_max_deg >= 0.0 && s->seal_fit_refine_max_deg <= 90.0,
+          "suction.seal_fit_refine_max_deg must be in [0, 90]");
+    CHECK(s->seal_axis_agree_deg >= 0.0 && s->seal_axis_agree_deg <= 90.0, "suction.seal_axis_agree_deg must be in [0, 90]");
     CHECK(s->seal_prefer_m >= 0.0 && s->seal_prefer_m <= 0.1, "suction.seal_prefer_m must be in [0, 0.1]");
     CHECK(s->seal_prefer_max >= 1, "suction.seal_prefer_max must be >= 1");
     CHECK(s->seal_prefer_gain_m >= 0.0 && s->seal_prefer_gain_m < 0.05, "suction.seal_prefer_gain_m must be in [0, 0.05)");
@@ -361,7 +369,10 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
                              (float)sp->seal_ring_inner, (float)sp->seal_ring_outer,
                              sp->seal_sectors, (float)sp->seal_sector_on_frac,
                              (float)sp->seal_min_expected, (float)sp->seal_min_coverage,
-                             (float)sp->seal_spread_max_m, (float)sp->seal_press_m };
+                             (float)sp->seal_spread_max_m, (float)sp->seal_press_m,
+                             sp->seal_fit_disc, (float)sp->seal_fit_outer, sp->seal_fit_iters,
+                             (float)sp->seal_fit_outlier_k, (float)sp->seal_fit_refine_max_deg,
+                             (float)sp->seal_axis_agree_deg, sp->seal_rms_quadric };
         /* Local density from the spacing of the nearest neighbours (not
          * from a count in a ball, which halves at an edge and would make
          * an edge look like sparse data). */

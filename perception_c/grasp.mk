@@ -37,6 +37,11 @@ $(BUILD)/tests/test_grasp_select: $(call objs,tests/grasp/test_select.c $(GRASP_
 	@mkdir -p $(@D)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $^ $(GRASP_LINK) $(LIBS_CHECK)
 
+TESTS += $(BUILD)/tests/test_grasp_tube
+$(BUILD)/tests/test_grasp_tube: $(call objs,tests/grasp/test_tube.c $(GRASP_TEST_COMMON)) $(GRASP_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $^ $(GRASP_LINK) $(LIBS_CHECK)
+
 TESTS += $(BUILD)/tests/test_grasp_seam
 $(BUILD)/tests/test_grasp_seam: $(call objs,tests/grasp/test_seam.c $(GRASP_TEST_COMMON)) $(GRASP_LIB)
 	@mkdir -p $(@D)

@@ -74,6 +74,16 @@ typedef struct {
                                    (curvature the lip must follow), and the largest gap
                                    under the pressed lip; 0 off */
     double seal_press_m;        /* the lip's press past its first touch (the gap test) */
+    int   seal_fit_disc;       /* the quadric is fitted to the whole disc, not the ring only */
+    double seal_fit_outer;      /* the axis from a wider disc of this x R_g (refined from
+                                   the cup disc's), the spread from the cup disc in its frame */
+    int   seal_fit_iters;      /* refits of the quadric in the frame of the last axis */
+    double seal_fit_outlier_k;  /* a refit keeps points within this x the height tolerance */
+    double seal_fit_refine_max_deg; /* the wide disc may move the cup disc's axis this much */
+    double seal_axis_agree_deg; /* fitted axis farther than this from the mean normal:
+                                   cannot judge (0 off) */
+    int   seal_rms_quadric;    /* the roughness test measures the ring about the
+                                  fitted quadric, not its plane */
     double seal_prefer_m;       /* after the first verified spot, the verified spots within
                                    this much more distance to the centre compete on their
                                    predicted spread and gap; 0: the first */
@@ -164,6 +174,13 @@ static inline void grasp_params_default(grasp_params *p)
     s->seal_min_coverage = 0.75;
     s->seal_spread_max_m = 0.0035;
     s->seal_press_m = 0.001;
+    s->seal_fit_disc = 1;
+    s->seal_fit_outer = 2.0;
+    s->seal_fit_iters = 2;
+    s->seal_fit_outlier_k = 1.0;
+    s->seal_fit_refine_max_deg = 5.0;
+    s->seal_axis_agree_deg = 10.0;
+    s->seal_rms_quadric = 1;
     s->seal_prefer_m = 0.005;
     s->seal_prefer_max = 32;
     s->seal_prefer_gain_m = 0.0003;

@@ -21,6 +21,15 @@
  * of its face (on a dome its centre, with the whole lip still in the air),
  * then is pressed in by press_m.
  *
+ * The axis is the quadric's normal at p. One cup-sized disc holds 30-50
+ * points of a Kinect cloud at 1.2 m, whose depth noise tilts its normal
+ * by about 2 degrees, more than a thin tube's seal allows: the quadric is
+ * fitted to the disc, refitted in the frame of the axis it gave on a
+ * wider disc (fit_outer, outliers of the previous fit dropped) for the
+ * axis, then once more on the cup's disc in that frame for the spread
+ * and gap. The roughness test then measures the ring about the quadric
+ * (rms_of_quadric): about a plane, a tube's sag looks rough.
+ *
  * Where the cloud is too sparse to see the ring (a far object, a coarse
  * sensor), the answer is SEAL_UNKNOWN rather than a guess either way; the
  * caller decides (grasp.c takes such a spot only when no verified one
@@ -54,6 +63,26 @@ typedef struct {
                                1 mm); also the largest gap under the pressed lip;
                                0: no curvature test */
     float press_m;          /* how far the cup is pressed on past its first touch */
+    /* The axis and the spread from fits of the quadric (zero: the ring
+     * only, one fit, as before these existed): */
+    int   fit_disc;         /* 1: the points inside the ring join the quadric fits */
+    float fit_outer;        /* with fit_disc, above ring_outer: the axis is refined
+                               on the wider disc of this x R_g (more points: the
+                               axis of one cup-sized disc carries ~2 deg of depth
+                               noise), the spread then measured on the cup's own
+                               disc in that axis's frame */
+    int   fit_iters;        /* refits in the frame of the axis the previous fit
+                               gave (the wide disc's from the second fit on) */
+    float fit_outlier_k;    /* a refit keeps the points within this x height_tol_m
+                               of the previous fit's surface; 0: all */
+    float refine_max_deg;   /* the wide disc's axis is taken only within this of
+                               the cup disc's axis (else the cup disc's) */
+    float agree_max_deg;    /* an axis farther than this from the given one (the
+                               mean normal): the data there is no surface the
+                               fit can be trusted on (flying pixels at a rim):
+                               SEAL_UNKNOWN; 0: no test */
+    int   rms_of_quadric;   /* 1: rms_m (the roughness test) is the ring's residual
+                               about the quadric when one is fitted, 0: about the plane */
 } seal_params;
 
 typedef enum { SEAL_OK = 0, SEAL_BAD = -1, SEAL_UNKNOWN = 1 } seal_verdict;
@@ -73,7 +102,7 @@ typedef enum {
 const char *seal_why_name(int why);
 
 typedef struct {
-    float rms_m;
+    float rms_m;            /* ring residual about its plane, or the quadric's (rms_of_quadric) */
     float coverage;         /* verified sectors / sectors */
     int   bad_sectors;      /* with points off the plane, or empty where points were expected */
     int   why;              /* seal_why */
