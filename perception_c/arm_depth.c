@@ -70,18 +70,6 @@ static double dot3(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* Squared distance from q to the segment [a, b]. */
-static double seg_dist2(const double q[3], const double a[3], const double b[3])
-{
-    double ab[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-    double aq[3] = { q[0] - a[0], q[1] - a[1], q[2] - a[2] };
-    double l2 = dot3(ab, ab), t = l2 > 0 ? dot3(aq, ab) / l2 : 0;
-    if (t < 0) t = 0;
-    if (t > 1) t = 1;
-    double d[3] = { aq[0] - t * ab[0], aq[1] - t * ab[1], aq[2] - t * ab[2] };
-    return dot3(d, d);
-}
-
 int arm_principal_axis(const double C[3][3], double x[3])
 {
     double x0[3] = { x[0], x[1], x[2] };
@@ -131,7 +119,7 @@ static int in_rest_of_body(const skel_body *b, const target_params *p, const dou
         if (is_left_arm(j0) || is_left_arm(j1)) continue;
         const skel_joint *a = &b->joints[j0], *c = &b->joints[j1];
         if (a->tracking == SKEL_NOT_TRACKED || c->tracking == SKEL_NOT_TRACKED) continue;
-        if (seg_dist2(q, a->cam, c->cam) <= (is_spine(j0) && is_spine(j1) ? tr2 : br2)) return 1;
+        if (skel_seg_dist2(q, a->cam, c->cam) <= (is_spine(j0) && is_spine(j1) ? tr2 : br2)) return 1;
     }
     return 0;
 }
@@ -174,7 +162,7 @@ static long gather(arm_depth *a, const frame *f, const uint8_t *support, const s
             double q[3];
             frame_backproject(f, u, v, z, q);
             double d2 = INFINITY;
-            for (int k = 0; k < 4; k++) d2 = fmin(d2, seg_dist2(q, J[k], J[k + 1]));
+            for (int k = 0; k < 4; k++) d2 = fmin(d2, skel_seg_dist2(q, J[k], J[k + 1]));
             if (d2 > gr2 || in_rest_of_body(b, p, q)) continue;
             for (int k = 0; k < 3; k++) a->pt[n][k] = (float)q[k];
             n++;

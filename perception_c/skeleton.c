@@ -197,3 +197,15 @@ void skeleton_destroy(skeleton *s)
     free(s->frames);
     free(s);
 }
+
+double skel_seg_dist2(const double q[3], const double a[3], const double b[3])
+{
+    const double ab[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+    const double aq[3] = { q[0] - a[0], q[1] - a[1], q[2] - a[2] };
+    const double l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    double t = l2 > 0 ? (aq[0] * ab[0] + aq[1] * ab[1] + aq[2] * ab[2]) / l2 : 0;
+    if (t < 0) t = 0;
+    if (t > 1) t = 1;
+    const double d[3] = { aq[0] - t * ab[0], aq[1] - t * ab[1], aq[2] - t * ab[2] };
+    return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}

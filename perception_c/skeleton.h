@@ -75,4 +75,8 @@ void skeleton_destroy(skeleton *s);
 #define SKEL_BONES 24
 extern const int skel_bones[SKEL_BONES][2];
 
+/* Squared distance from q to the segment [a, b] (a bone's axis; metres
+ * squared when the points are in metres). */
+double skel_seg_dist2(const double q[3], const double a[3], const double b[3]);
+
 #endif

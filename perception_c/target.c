@@ -51,18 +51,6 @@ static double dot3(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* Squared distance from p to the segment [a, b]. */
-static double seg_dist2(const double p[3], const double a[3], const double b[3])
-{
-    double ab[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-    double ap[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
-    double l2 = dot3(ab, ab), t = l2 > 0 ? dot3(ap, ab) / l2 : 0;
-    if (t < 0) t = 0;
-    if (t > 1) t = 1;
-    double d[3] = { ap[0] - t * ab[0], ap[1] - t * ab[1], ap[2] - t * ab[2] };
-    return dot3(d, d);
-}
-
 int target_inside_body(const skel_body *b, const target_params *p, const double q[3])
 {
     static const int hands[] = { SKEL_HAND_LEFT, SKEL_HAND_TIP_LEFT, SKEL_THUMB_LEFT,
@@ -78,7 +66,7 @@ int target_inside_body(const skel_body *b, const target_params *p, const double 
     for (int i = 0; i < SKEL_BONES; i++) {
         const skel_joint *a = &b->joints[skel_bones[i][0]], *c = &b->joints[skel_bones[i][1]];
         if (a->tracking == SKEL_NOT_TRACKED || c->tracking == SKEL_NOT_TRACKED) continue;
-        if (seg_dist2(q, a->cam, c->cam) <= br2) return 1;
+        if (skel_seg_dist2(q, a->cam, c->cam) <= br2) return 1;
     }
     return 0;
 }
@@ -135,7 +123,7 @@ static int inside_far_body(const skel_body *b, const target_params *p, const dou
         if (is_hand_joint(skel_bones[i][0]) || is_hand_joint(skel_bones[i][1])) continue;
         const skel_joint *a = &b->joints[skel_bones[i][0]], *c = &b->joints[skel_bones[i][1]];
         if (a->tracking == SKEL_NOT_TRACKED || c->tracking == SKEL_NOT_TRACKED) continue;
-        if (seg_dist2(q, a->cam, c->cam) <= br2) return 1;
+        if (skel_seg_dist2(q, a->cam, c->cam) <= br2) return 1;
     }
     return 0;
 }
