@@ -232,7 +232,7 @@ def main():
     if a.no_controller:
         if "unreachable" not in text:
             problems.append("expected the command to be dropped as unreachable")
-        if a.no_controller and failed_run:
+        if failed_run:
             problems[:] = [x for x in problems if x != "pnc-perceive run failed"]
             problems.append("expected exit code 21, got %d" % perceive.returncode)
     if a.expect_retry and "retry 1 of" not in text:
