@@ -41,6 +41,16 @@
 #include <emmintrin.h>
 #endif
 
+/* AVX2 kernels beside the baseline ones (GCC on x86-64: per-function
+ * targets and __builtin_cpu_supports). */
+#ifndef FH_HAVE_AVX2
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define FH_HAVE_AVX2 1
+#else
+#define FH_HAVE_AVX2 0
+#endif
+#endif
+
 
 #define MAX_RADIUS 40   /* Gaussian taps each side: at most 4 sigma, sigma <= 10 */
 
@@ -87,6 +97,7 @@ struct fh_segmenter {
     int dx[12], dy[12];
     long off[12];      /* index offset of each direction */
     int use_depth;
+    int avx2;          /* the AVX2 kernels may run here */
     float pen;         /* weighted depth difference to a pixel without depth */
 
     float    *pl[4];   /* w*h planes: weighted R G B D(mm) */
@@ -191,6 +202,9 @@ fh_segmenter *fh_create(int width, int height, const fh_params *p, char *err, si
     s->w = p->scale == 0.5 ? width / 2 : width;
     s->h = p->scale == 0.5 ? height / 2 : height;
     set_neighbourhood(s);
+#if FH_HAVE_AVX2
+    s->avx2 = __builtin_cpu_supports("avx2");
+#endif
     s->wq[0] = 0.0f;
     for (uint32_t b = 1; b < N_KEYS; b++) {
         const uint32_t bits = Q_MIN_BITS + ((b - 1u) << KEY_SHIFT);
@@ -254,6 +268,16 @@ oom:
     return NULL;
 }
 
+const char *fh_kernels(const fh_segmenter *s)
+{
+    return s->avx2 ? "avx2" : "baseline";
+}
+
+void fh_use_baseline_kernels(fh_segmenter *s)
+{
+    s->avx2 = 0;
+}
+
 /* Reflect-101 border (OpenCV's default): ... 2 1 | 0 1 2 ... n-1 | n-2 ... */
 static inline int reflect101(int i, int n)
 {
@@ -262,74 +286,128 @@ static inline int reflect101(int i, int n)
     return i;
 }
 
-/* out[x] = sum over j of k[j] rows[j][x] for the 2r + 1 taps of the
- * symmetric kernel k (k[j] == k[2r - j], as set_kernel makes it), x < n:
- * k[r] rows[r] + k[j] (rows[j] + rows[2r - j]) for j = 0 .. r - 1, kept in
- * registers. The SSE and the scalar tail do the same operations in the
- * same order, so they give the same bits. */
-static void conv_taps(const float *const *rows, const float *k, int r, float *out, int n)
+/* The vector loops (fh_kernels.h), once for the baseline instruction set
+ * and once for AVX2 where the compiler can target it; fh_create picks. */
+#define FHK_W 4
+#define FHK_SHUFFLE 0
+#define FHK(name) name##_base
+#include "perception_c/fh_kernels.h"
+#undef FHK
+#undef FHK_W
+#undef FHK_SHUFFLE
+#if FH_HAVE_AVX2
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define FHK_W 8
+#define FHK_SHUFFLE 1
+#define FHK(name) name##_avx2
+#include "perception_c/fh_kernels.h"
+#undef FHK
+#undef FHK_W
+#undef FHK_SHUFFLE
+#pragma GCC pop_options
+#endif
+
+static void conv_taps(const fh_segmenter *s, const float *const *rows, float *out)
 {
-    int x = 0;
-#if defined(__SSE2__)
-    const __m128 kr = _mm_set1_ps(k[r]);
-    for (; x + 8 <= n; x += 8) {
-        __m128 a0 = _mm_mul_ps(kr, _mm_loadu_ps(rows[r] + x));
-        __m128 a1 = _mm_mul_ps(kr, _mm_loadu_ps(rows[r] + x + 4));
-        for (int j = 0; j < r; j++) {
-            const __m128 kj = _mm_set1_ps(k[j]);
-            const float *lo = rows[j] + x, *hi = rows[2 * r - j] + x;
-            a0 = _mm_add_ps(a0, _mm_mul_ps(kj, _mm_add_ps(_mm_loadu_ps(lo), _mm_loadu_ps(hi))));
-            a1 = _mm_add_ps(a1, _mm_mul_ps(kj, _mm_add_ps(_mm_loadu_ps(lo + 4), _mm_loadu_ps(hi + 4))));
-        }
-        _mm_storeu_ps(out + x, a0);
-        _mm_storeu_ps(out + x + 4, a1);
+#if FH_HAVE_AVX2
+    if (s->avx2) {
+        conv_taps_avx2(rows, s->kernel, s->radius, out, s->w);
+        return;
     }
 #endif
-    for (; x < n; x++) {
-        float a = k[r] * rows[r][x];
-        for (int j = 0; j < r; j++) a += k[j] * (rows[j][x] + rows[2 * r - j][x]);
-        out[x] = a;
-    }
+    conv_taps_base(rows, s->kernel, s->radius, out, s->w);
 }
 
-/* The horizontal pass of one row (pad: a row of w + 2 radius): the row
- * padded with its reflect-101 border, so every tap is one straight pass. */
-static void hpass_row(const fh_segmenter *s, const float *in, float *out)
+static void normalise_row(const fh_segmenter *s, float *out, const float *v, const float *vs)
+{
+#if FH_HAVE_AVX2
+    if (s->avx2) {
+        normalise_row_avx2(out, v, vs, s->w);
+        return;
+    }
+#endif
+    normalise_row_base(out, v, vs, s->w);
+}
+
+/* Where the rows of a plane come from: at scale 1, the frame (channel
+ * 0-2 colour, 3 depth), weighted as the row is needed, so the plane is
+ * written once, by the blur; at scale 0.5, the plane itself (NULL),
+ * already halved. */
+typedef struct {
+    const uint8_t *rgb;
+    const float   *depth_mm;
+    int            channel;
+} plane_source;
+
+static void colour_row(const fh_segmenter *s, const uint8_t *rgb, size_t n, int c, float *out)
+{
+    const float wt = (float)s->p.weights[c];
+#if FH_HAVE_AVX2
+    if (s->avx2) {
+        rgb_channel_avx2(rgb, n, c, wt, out);
+        return;
+    }
+#endif
+    rgb_channel_base(rgb, n, c, wt, out);
+}
+
+/* The weighted depth and the validity of n readings. */
+static void depth_row(const fh_segmenter *s, const float *depth_mm, size_t n, float *D, float *V)
+{
+    const float wd = (float)s->p.weights[3];
+#if FH_HAVE_AVX2
+    if (s->avx2) {
+        depth_planes_avx2(depth_mm, n, wd, D, V);
+        return;
+    }
+#endif
+    depth_planes_base(depth_mm, n, wd, D, V);
+}
+
+/* The horizontal pass of row y into out: the row, read from src or from
+ * plane (src NULL), goes into the middle of pad (w + 2 radius) with its
+ * reflect-101 border either side, so every tap is one straight pass. The
+ * depth source also writes row y of the validity plane. */
+static void hpass_row(fh_segmenter *s, const plane_source *src, const float *plane, int y, float *out)
 {
     const int w = s->w, r = s->radius;
-    float *pad = s->pad;
+    const size_t at = (size_t)y * w;
+    float *pad = s->pad, *mid = pad + r;
+    if (!src) memcpy(mid, plane + at, (size_t)w * sizeof *pad);
+    else if (src->channel < 3) colour_row(s, src->rgb + 3 * at, (size_t)w, src->channel, mid);
+    else depth_row(s, src->depth_mm + at, (size_t)w, mid, s->valid + at);
+    for (int x = 1; x <= r; x++) {
+        pad[r - x] = mid[reflect101(-x, w)];
+        pad[r + w - 1 + x] = mid[reflect101(w - 1 + x, w)];
+    }
     const float *rows[2 * MAX_RADIUS + 1];
     for (int j = 0; j <= 2 * r; j++) rows[j] = pad + j;
-    memcpy(pad + r, in, (size_t)w * sizeof *pad);
-    for (int x = 1; x <= r; x++) {
-        pad[r - x] = in[reflect101(-x, w)];
-        pad[r + w - 1 + x] = in[reflect101(w - 1 + x, w)];
-    }
-    conv_taps(rows, s->kernel, r, out, w);
+    conv_taps(s, rows, out);
 }
 
-/* The separable Gaussian of a w x h plane, in place and streamed: rows
- * pass horizontally into a ring of 2 radius + 1 rows, and output row y is
- * made as soon as row y + radius has passed, so the plane is read once and
- * written once instead of going through a w x h scratch (the planes'
- * memory traffic was most of step 1). In place is safe: row y is written
- * after every row up to y + radius was read. The rows a reflect-101
- * window needs all lie within radius of y, so the ring holds them.
+/* The separable Gaussian of a w x h plane, streamed: rows pass
+ * horizontally into a ring of 2 radius + 1 rows, and output row y is made
+ * as soon as row y + radius has passed, so the plane is written once
+ * instead of going through a w x h scratch (the planes' memory traffic
+ * was most of step 1). From the plane itself (src NULL) it runs in place,
+ * which is safe: row y is written after every row up to y + radius was
+ * read. The rows a reflect-101 window needs all lie within radius of y,
+ * so the ring holds them.
  *
  * With norm (the validity plane V), the same for V alongside, and the
  * output is the normalised convolution blur(img) / blur(V) where V is 1,
  * 0 elsewhere; V itself is left as it is. */
-static void gaussian_plane(fh_segmenter *s, float *img, const float *norm)
+static void gaussian_plane(fh_segmenter *s, const plane_source *src, float *img, const float *norm)
 {
     const int w = s->w, h = s->h, r = s->radius, L = 2 * r + 1;
-    const float *k = s->kernel;
     const float *rows[2 * MAX_RADIUS + 1], *vrows[2 * MAX_RADIUS + 1];
     int next = 0;
     for (int y = 0; y < h; y++) {
         const int need = y + r < h ? y + r : h - 1;
         for (; next <= need; next++) {
-            hpass_row(s, img + (size_t)next * w, s->ring + (size_t)(next % L) * w);
-            if (norm) hpass_row(s, norm + (size_t)next * w, s->vring + (size_t)(next % L) * w);
+            hpass_row(s, src, img, next, s->ring + (size_t)(next % L) * w);
+            if (norm) hpass_row(s, NULL, norm, next, s->vring + (size_t)(next % L) * w);
         }
         for (int j = 0; j <= 2 * r; j++) {
             const size_t slot = (size_t)(reflect101(y + j - r, h) % L) * w;
@@ -337,12 +415,10 @@ static void gaussian_plane(fh_segmenter *s, float *img, const float *norm)
             vrows[j] = s->vring + slot;
         }
         float *out = img + (size_t)y * w;
-        conv_taps(rows, k, r, out, w);
+        conv_taps(s, rows, out);
         if (norm) {
-            conv_taps(vrows, k, r, s->vrow, w);
-            const float *v = norm + (size_t)y * w;
-            for (int x = 0; x < w; x++)
-                out[x] = v[x] > 0.0f && s->vrow[x] > 0.0f ? out[x] / s->vrow[x] : 0.0f;
+            conv_taps(s, vrows, s->vrow);
+            normalise_row(s, out, norm + (size_t)y * w, s->vrow);
         }
     }
 }
@@ -353,100 +429,68 @@ static void build_planes(fh_segmenter *s, const uint8_t *rgb, const float *depth
     const fh_params *p = &s->p;
     const int w = s->w, h = s->h;
     const size_t n = (size_t)w * h;
-    float *R = s->pl[0], *G = s->pl[1], *B = s->pl[2], *D = s->pl[3], *V = s->valid;
-    /* The channel weights are applied first (smoothing is linear, so this
-     * is the same up to rounding and saves a pass). */
+    float *D = s->pl[3], *V = s->valid;
+    if (p->scale != 0.5) {
+        if (s->radius > 0) {
+            for (int c = 0; c < 3; c++) {
+                const plane_source src = { rgb, depth_mm, c };
+                gaussian_plane(s, &src, s->pl[c], NULL);
+            }
+            /* Depth by normalised convolution: blur(d v) / blur(v) where v = 1. */
+            if (s->use_depth) {
+                const plane_source src = { rgb, depth_mm, 3 };
+                gaussian_plane(s, &src, D, V);
+            }
+        } else {
+            for (int c = 0; c < 3; c++) colour_row(s, rgb, n, c, s->pl[c]);
+            if (s->use_depth) depth_row(s, depth_mm, n, D, V);
+        }
+        return;
+    }
+    /* 2x2 block means (an odd last row or column is dropped); depth is the
+     * mean of the block's valid readings. The channel weights are applied
+     * first (smoothing is linear, so this is the same up to rounding). */
+    float *R = s->pl[0], *G = s->pl[1], *B = s->pl[2];
     const float wr = (float)p->weights[0], wg = (float)p->weights[1], wb = (float)p->weights[2],
                 wd = (float)p->weights[3];
-
-    if (p->scale != 0.5) {
-        for (size_t i = 0; i < n; i++) {
-            R[i] = wr * rgb[3 * i];
-            G[i] = wg * rgb[3 * i + 1];
-            B[i] = wb * rgb[3 * i + 2];
-        }
-        if (s->use_depth)
-            for (size_t i = 0; i < n; i++) {
-                const float d = depth_mm[i];
-                V[i] = d > 0.0f ? 1.0f : 0.0f;
-                D[i] = d > 0.0f ? wd * d : 0.0f;
-            }
-    } else {
-        /* 2x2 block means (an odd last row or column is dropped); depth is
-         * the mean of the block's valid readings. */
-        const int W = s->W;
-        for (int y = 0; y < h; y++)
-            for (int x = 0; x < w; x++) {
-                float acc[3] = { 0, 0, 0 }, dsum = 0, vsum = 0;
-                for (int dy = 0; dy < 2; dy++)
-                    for (int dx = 0; dx < 2; dx++) {
-                        const size_t j = (size_t)(2 * y + dy) * W + (size_t)(2 * x + dx);
-                        for (int c = 0; c < 3; c++) acc[c] += rgb[3 * j + c];
-                        const float d = s->use_depth ? depth_mm[j] : 0.0f;
-                        if (d > 0.0f) {
-                            dsum += d;
-                            vsum += 1.0f;
-                        }
+    const int W = s->W;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            float acc[3] = { 0, 0, 0 }, dsum = 0, vsum = 0;
+            for (int dy = 0; dy < 2; dy++)
+                for (int dx = 0; dx < 2; dx++) {
+                    const size_t j = (size_t)(2 * y + dy) * W + (size_t)(2 * x + dx);
+                    for (int c = 0; c < 3; c++) acc[c] += rgb[3 * j + c];
+                    const float d = s->use_depth ? depth_mm[j] : 0.0f;
+                    if (d > 0.0f) {
+                        dsum += d;
+                        vsum += 1.0f;
                     }
-                const size_t i = (size_t)y * w + x;
-                R[i] = wr * (acc[0] * 0.25f);
-                G[i] = wg * (acc[1] * 0.25f);
-                B[i] = wb * (acc[2] * 0.25f);
-                D[i] = vsum > 0.0f ? wd * (dsum / vsum) : 0.0f;
-                V[i] = vsum > 0.0f ? 1.0f : 0.0f;
-            }
-    }
+                }
+            const size_t i = (size_t)y * w + x;
+            R[i] = wr * (acc[0] * 0.25f);
+            G[i] = wg * (acc[1] * 0.25f);
+            B[i] = wb * (acc[2] * 0.25f);
+            D[i] = vsum > 0.0f ? wd * (dsum / vsum) : 0.0f;
+            V[i] = vsum > 0.0f ? 1.0f : 0.0f;
+        }
     if (s->radius > 0) {
-        for (int c = 0; c < 3; c++) gaussian_plane(s, s->pl[c], NULL);
-        /* Depth by normalised convolution: blur(d v) / blur(v) where v = 1. */
-        if (s->use_depth) gaussian_plane(s, D, V);
+        for (int c = 0; c < 3; c++) gaussian_plane(s, NULL, s->pl[c], NULL);
+        if (s->use_depth) gaussian_plane(s, NULL, D, V);
     }
 }
 
-/* Sort keys of the edges (a, a + off) for a = a0 .. a0 + len - 1, into
- * out: the squared weighted difference q, then key_of_q(). The SSE and the
- * scalar paths do the same IEEE operations in the same order, so they give
- * the same keys. */
+/* Sort keys of the edges (a, a + off) for a = a0 .. a0 + len - 1. */
 static void row_keys(const fh_segmenter *s, size_t a0, long off, int len, uint16_t *out)
 {
-    const float *R = s->pl[0] + a0, *G = s->pl[1] + a0, *B = s->pl[2] + a0, *D = s->pl[3] + a0;
-    const float *V = s->valid + a0;
-    int x = 0;
-#if defined(__SSE2__)
-    const __m128 pen = _mm_set1_ps(s->pen);
-    const __m128i qmin = _mm_set1_epi32((int32_t)Q_MIN_BITS), one = _mm_set1_epi32(1),
-                  kmax = _mm_set1_epi32((int32_t)(N_KEYS - 1));
-    for (; x + 4 <= len; x += 4) {
-        __m128 dr = _mm_sub_ps(_mm_loadu_ps(R + x), _mm_loadu_ps(R + x + off));
-        __m128 dg = _mm_sub_ps(_mm_loadu_ps(G + x), _mm_loadu_ps(G + x + off));
-        __m128 db = _mm_sub_ps(_mm_loadu_ps(B + x), _mm_loadu_ps(B + x + off));
-        __m128 q = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dr, dr), _mm_mul_ps(dg, dg)), _mm_mul_ps(db, db));
-        if (s->use_depth) {
-            __m128 dd = _mm_sub_ps(_mm_loadu_ps(D + x), _mm_loadu_ps(D + x + off));
-            __m128 m = _mm_cmpneq_ps(_mm_loadu_ps(V + x), _mm_loadu_ps(V + x + off));
-            dd = _mm_or_ps(_mm_and_ps(m, pen), _mm_andnot_ps(m, dd));
-            q = _mm_add_ps(q, _mm_mul_ps(dd, dd));
-        }
-        /* key_of_q, branch-free: 0 below Q_MIN, clamped to N_KEYS - 1. */
-        __m128i t = _mm_sub_epi32(_mm_castps_si128(q), qmin);
-        __m128i k = _mm_andnot_si128(_mm_srai_epi32(t, 31),
-                                     _mm_add_epi32(_mm_srli_epi32(t, KEY_SHIFT), one));
-        __m128i big = _mm_cmpgt_epi32(k, kmax);
-        k = _mm_or_si128(_mm_andnot_si128(big, k), _mm_and_si128(big, kmax));
-        /* Keys < 2^15: the signed pack keeps them; two at a time would
-         * need a second vector, so the low half of one store is used. */
-        _mm_storel_epi64((__m128i *)(out + x), _mm_packs_epi32(k, k));
+    const float *pl[5] = { s->pl[0] + a0, s->pl[1] + a0, s->pl[2] + a0, s->pl[3] + a0, s->valid + a0 };
+#if FH_HAVE_AVX2
+    if (s->avx2) {
+        row_keys_avx2(pl, off, len, s->use_depth, s->pen, out);
+        return;
     }
 #endif
-    for (; x < len; x++) {
-        float dr = R[x] - R[x + off], dg = G[x] - G[x + off], db = B[x] - B[x + off];
-        float q = dr * dr + dg * dg + db * db;
-        if (s->use_depth) {
-            float dd = V[x] != V[x + off] ? s->pen : D[x] - D[x + off];
-            q += dd * dd;
-        }
-        out[x] = (uint16_t)key_of_q(q);
-    }
+    row_keys_base(pl, off, len, s->use_depth, s->pen, out);
 }
 
 /* The merge prefetches the labels of the edges PREFETCH ahead and, with
@@ -628,13 +672,22 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
     FOR_EACH_RUN(s, {
         uint16_t *kr = s->keys + (nst > 1 ? ne : 0);
         row_keys(s, a0, s->off[k], len, kr);
-        for (int i = 0; i < len; i++) count[kr[i]]++;
         if (nst == 1) {   /* one stage: bucket now, nothing to filter */
             const uint32_t code0 = (uint32_t)(a0 << 4) | (uint32_t)k;
             for (int i = 0; i < len; i++) bucket_push(s, kr[i], code0 + ((uint32_t)i << 4));
+        } else {
+            for (int i = 0; i < len; i++) count[kr[i]]++;
         }
         ne += (size_t)len;
     })
+    if (nst == 1)   /* the counts from the chains: a second per-edge counter costs more */
+        for (unsigned b = 0; b < N_KEYS; b++) {
+            if (!s->wp[b]) continue;
+            const uint32_t last = (s->wp[b] - 1) / BLOCK;
+            uint32_t c = (s->wp[b] - 1) % BLOCK + 1;
+            for (uint32_t blk = s->head[b]; blk != last; blk = s->next_blk[blk]) c += BLOCK;
+            count[b] = c;
+        }
     double wsum = 0;
     for (unsigned b = 0; b < N_KEYS; b++)
         if (count[b]) wsum += (double)count[b] * s->wq[b];

@@ -448,6 +448,62 @@ START_TEST(deterministic)
 }
 END_TEST
 
+/* The AVX2 and the baseline vector loops (fh_kernels.h) must give the
+ * same labels bit for bit, on a real frame with its holes and on an odd
+ * size whose rows end in scalar tails, for every neighbourhood, at scale 1
+ * and 0.5 and without smoothing. On a CPU without AVX2 both runs take the
+ * baseline, and the test says so. */
+START_TEST(kernels_give_the_same_labels)
+{
+    char names[16][64], path[4096], err[512];
+    ck_assert_int_ge(td_real_frames(names, 16), 1);
+    snprintf(path, sizeof path, "%s/%s", td_real_root(), names[0]);
+    frame *f = frame_create();
+    ck_assert_msg(frame_load(f, path, 0, err, sizeof err) == 0, "%s", err);
+    /* The odd size: the frame's top-left 333 x 217. */
+    const int ow = 333, oh = 217;
+    uint8_t *orgb = malloc((size_t)ow * oh * 3);
+    float *odepth = malloc((size_t)ow * oh * sizeof *odepth);
+    for (int y = 0; y < oh; y++) {
+        memcpy(orgb + (size_t)y * ow * 3, f->rgb + (size_t)y * f->width * 3, (size_t)ow * 3);
+        memcpy(odepth + (size_t)y * ow, f->depth_mm + (size_t)y * f->width, (size_t)ow * sizeof *odepth);
+    }
+    const struct { int w, h; const uint8_t *rgb; const float *depth; } img[2] = {
+        { f->width, f->height, f->rgb, f->depth_mm }, { ow, oh, orgb, odepth }
+    };
+    const int nbs[3] = { 4, 8, 24 };
+    int compared = 0;
+    for (int i = 0; i < 2; i++)
+        for (int q = 0; q < 3; q++)
+            for (int variant = 0; variant < 3; variant++) {
+                fh_params p = base_params();
+                p.neighbors = nbs[q];
+                if (variant == 1) p.scale = 0.5;
+                if (variant == 2) p.sigma = 0;
+                const size_t n = (size_t)img[i].w * img[i].h;
+                int32_t *a = malloc(n * sizeof *a), *b = malloc(n * sizeof *b);
+                fh_segmenter *s = fh_create(img[i].w, img[i].h, &p, err, sizeof err);
+                ck_assert_msg(s != NULL, "%s", err);
+                const int wide = strcmp(fh_kernels(s), "baseline") != 0;
+                fh_segment(s, img[i].rgb, img[i].depth, a, NULL);
+                fh_use_baseline_kernels(s);
+                ck_assert_str_eq(fh_kernels(s), "baseline");
+                fh_segment(s, img[i].rgb, img[i].depth, b, NULL);
+                fh_destroy(s);
+                for (size_t j = 0; j < n; j++)
+                    ck_assert_msg(a[j] == b[j], "%dx%d nb %d variant %d: pixel %zu: %d vs %d",
+                                  img[i].w, img[i].h, nbs[q], variant, j, a[j], b[j]);
+                compared += wide;
+                free(a);
+                free(b);
+            }
+    if (!compared) printf("kernels_give_the_same_labels: no AVX2 here, baseline against itself\n");
+    free(orgb);
+    free(odepth);
+    frame_destroy(f);
+}
+END_TEST
+
 START_TEST(adjusted_rand_index_values)
 {
     int32_t a[8] = { 0, 0, 1, 1, 2, 2, 3, 3 }, b[8] = { 5, 5, 9, 9, 1, 1, 7, 7 };
@@ -520,6 +576,7 @@ int main(void)
     tcase_add_test(tc, four_neighbours_equal_reference);
     tcase_add_test(tc, staged_neighbourhoods_equal_reference);
     tcase_add_test(tc, deterministic);
+    tcase_add_test(tc, kernels_give_the_same_labels);
     tcase_add_test(tc, adjusted_rand_index_values);
     tcase_add_test(tc, ximgproc_equivalence_on_real_frames);
     suite_add_tcase(s, tc);
