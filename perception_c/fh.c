@@ -510,6 +510,7 @@ static inline int32_t join(fh_segmenter *s, int32_t a, int32_t b)
         b = t;
     }
     int32_t *nxt = s->nxt;
+    const int32_t n = c[a].size + c[b].size;
     if (c[b].size == 1) {
         /* Most joins take in a single pixel: its list is itself, no walk. */
         lab[b] = a;
@@ -525,7 +526,7 @@ static inline int32_t join(fh_segmenter *s, int32_t a, int32_t b)
         nxt[a] = nxt[b];
         nxt[b] = t;
     }
-    c[a].size += c[b].size;
+    c[a].size = n;
     return a;
 }
 
@@ -637,8 +638,10 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
                 const int32_t a = (int32_t)(c >> 4);
                 const int32_t ra = lab[a], rb = lab[a + s->off[c & 15u]];
                 if (ra == rb || wt > cp[ra].thr || wt > cp[rb].thr) continue;
+                /* The new threshold before the join: the divide overlaps
+                 * the relabelling. */
+                const float t = wt + kk / (float)(cp[ra].size + cp[rb].size);
                 const int32_t r = join(s, ra, rb);
-                const float t = wt + kk / (float)cp[r].size;
                 cp[r].thr = t;
                 if (t > tmax) tmax = t;
             }
