@@ -116,7 +116,6 @@ struct fh_segmenter {
     int32_t  *lab;     /* w*h: the root of each pixel's component */
     fh_comp  *comp;    /* w*h: per root: threshold, size */
     int32_t  *nxt;     /* w*h: circular member lists */
-    int32_t  *map;
     int32_t  *small_labels;   /* w*h labels at scale 0.5 */
     uint32_t  head[N_KEYS];    /* first block of each bucket */
     uint32_t  wp[N_KEYS];      /* next free pool slot of each bucket, 0 = none */
@@ -161,7 +160,6 @@ void fh_destroy(fh_segmenter *s)
     free(s->lab);
     free(s->comp);
     free(s->nxt);
-    free(s->map);
     free(s->small_labels);
     free(s);
 }
@@ -253,9 +251,7 @@ fh_segmenter *fh_create(int width, int height, const fh_params *p, char *err, si
     s->lab = malloc(n * sizeof *s->lab);
     s->comp = malloc(n * sizeof *s->comp);
     s->nxt = malloc(n * sizeof *s->nxt);
-    s->map = malloc(n * sizeof(int32_t));
-    if (!s->ring || !s->vring || !s->vrow || !s->pad || !s->valid || !s->pool || !s->next_blk || !s->lab || !s->comp || !s->nxt ||
-        !s->map)
+    if (!s->ring || !s->vring || !s->vrow || !s->pad || !s->valid || !s->pool || !s->next_blk || !s->lab || !s->comp || !s->nxt)
         goto oom;
     if (p->scale == 0.5) {
         s->small_labels = malloc(n * sizeof(int32_t));
@@ -786,7 +782,9 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
     int32_t *out = s->small_labels ? s->small_labels : labels;
     int32_t next = 1;
     int ignored = 0;
-    memset(s->map, 0xff, n * sizeof(int32_t));
+    /* The thresholds are done with: a root's thr becomes its label, as
+     * the negated int in its bits (a threshold is >= +0, so its bits are
+     * >= 0 as an int: not yet numbered). */
     for (size_t i = 0; i < n; i++) {
         const int32_t r = lab[i];
         if (p->small == FH_SMALL_IGNORE && cp[r].size < p->min_size) {
@@ -794,8 +792,13 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
             ignored++;
             continue;
         }
-        if (s->map[r] < 0) s->map[r] = next++;
-        out[i] = s->map[r];
+        int32_t l;
+        memcpy(&l, &cp[r].thr, sizeof l);
+        if (l >= 0) {
+            l = -next++;
+            memcpy(&cp[r].thr, &l, sizeof l);
+        }
+        out[i] = -l;
     }
     if (s->small_labels) {
         ignored = 0;
