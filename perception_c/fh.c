@@ -594,8 +594,13 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
     int32_t *lab = s->lab;
     fh_comp *cp = s->comp;
     float tmax = *tmax_io;
-    for (unsigned b = lo; b < hi; b++) {
-        if (!wp[b]) continue;
+    unsigned b = lo;
+    while (b < hi && !wp[b]) b++;
+    for (unsigned bn; b < hi; b = bn) {
+        /* The next bucket with edges: its first block is the one after
+         * this bucket's last, for the prefetches. */
+        bn = b + 1;
+        while (bn < hi && !wp[bn]) bn++;
         const float wt = s->wq[b];
         if (wt > tmax) { *tmax_io = tmax; return 1; }
         const uint32_t last = (wp[b] - 1) / BLOCK;
@@ -603,10 +608,18 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
         for (uint32_t blk = head[b];; blk = next_blk[blk]) {
             const uint32_t *e = pool + (size_t)blk * BLOCK;
             const int m = blk == last ? last_fill : (int)BLOCK;
-            /* The edges PREFETCH ahead may be in the next block (en, mn). */
-            const uint32_t nxt = blk == last ? blk : next_blk[blk];
+            /* The edges PREFETCH ahead may be in the next block (en, mn),
+             * of this bucket or the next. */
+            uint32_t nxt = 0;
+            int mn = 0;
+            if (blk != last) {
+                nxt = next_blk[blk];
+                mn = nxt == last ? last_fill : (int)BLOCK;
+            } else if (bn < hi) {
+                nxt = head[bn];
+                mn = nxt == (wp[bn] - 1) / BLOCK ? (int)((wp[bn] - 1) % BLOCK + 1) : (int)BLOCK;
+            }
             const uint32_t *en = pool + (size_t)nxt * BLOCK;
-            const int mn = blk == last ? 0 : nxt == last ? last_fill : (int)BLOCK;
             /* First the edges already inside one component are dropped,
              * branch-free (they stay inside: components only grow); the
              * rest is mostly joins and rejections, which predict well. */
