@@ -489,10 +489,10 @@ static void row_keys(const fh_segmenter *s, size_t a0, long off, int len, uint16
     row_keys_base(pl, off, len, s->use_depth, s->pen, out);
 }
 
-/* The merge prefetches the labels of the edges PREFETCH ahead and, with
- * those labels by then in cache, the roots' records PREFETCH2 ahead. */
+/* The merge prefetches the labels of the edges PREFETCH ahead and, as
+ * it tests an edge's labels, the records of its two roots, which the
+ * joins after the block's test then find in cache. */
 #define PREFETCH  16
-#define PREFETCH2 8
 
 /* Union by size with relabelling (quick-find): the smaller component's
  * members take the larger's root; returns the root. */
@@ -634,15 +634,14 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
                 }
                 const uint32_t c = e[j];
                 const int32_t a = (int32_t)(c >> 4);
+                const int32_t la = lab[a], lb = lab[a + s->off[c & 15u]];
                 keep[nk] = c;
-                nk += lab[a] != lab[a + s->off[c & 15u]];
+                nk += la != lb;
+                /* The roots' records, for the joins after this loop. */
+                __builtin_prefetch(&cp[la]);
+                __builtin_prefetch(&cp[lb]);
             }
             for (int j = 0; j < nk; j++) {
-                if (j + PREFETCH2 < nk) {
-                    const uint32_t q = keep[j + PREFETCH2];
-                    __builtin_prefetch(&cp[lab[q >> 4]]);
-                    __builtin_prefetch(&cp[lab[(long)(q >> 4) + s->off[q & 15u]]]);
-                }
                 const uint32_t c = keep[j];
                 const int32_t a = (int32_t)(c >> 4);
                 const int32_t ra = lab[a], rb = lab[a + s->off[c & 15u]];
