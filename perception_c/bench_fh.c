@@ -160,6 +160,15 @@ int main(void)
         return 3;
     }
     printf("fh_bench.repeat=%d\n", repeat);
+    {
+        /* Which vector loops ours ran (fh_kernels.h). */
+        pnc_params P;
+        params_default(&P);
+        char err[256];
+        fh_segmenter *s = fh_create(64, 64, &P.fh, err, sizeof err);
+        if (s) printf("fh_bench.kernels=%s\n", fh_kernels(s));
+        fh_destroy(s);
+    }
     frame *f = frame_create(), *crop = frame_create();
     char path[4096];
     for (int i = 0; i < nn; i++) {

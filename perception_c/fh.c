@@ -41,13 +41,13 @@
 #include <emmintrin.h>
 #endif
 
-/* AVX2 kernels beside the baseline ones (GCC on x86-64: per-function
- * targets and __builtin_cpu_supports). */
-#ifndef FH_HAVE_AVX2
+/* AVX2 and AVX-512 kernels beside the baseline ones (GCC on x86-64:
+ * per-function targets and __builtin_cpu_supports). */
+#ifndef FH_WIDE_KERNELS
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define FH_HAVE_AVX2 1
+#define FH_WIDE_KERNELS 1
 #else
-#define FH_HAVE_AVX2 0
+#define FH_WIDE_KERNELS 0
 #endif
 #endif
 
@@ -77,6 +77,72 @@ static inline uint32_t key_of_q(float q)
     return k > N_KEYS - 1 ? N_KEYS - 1 : k;
 }
 
+/* The vector loops (fh_kernels.h), once for the baseline instruction set
+ * and, where the compiler can target them, once each for AVX2 and
+ * AVX-512 (the widest the CPU has runs: fh_create). */
+typedef struct fh_kernel_set {
+    const char *name;
+    void (*conv_taps)(const float *const *rows, const float *k, int r, float *out, int n);
+    void (*normalise_row)(float *out, const float *v, const float *vs, int n);
+    void (*rgb_channel)(const uint8_t *rgb, size_t n, int c, float wt, float *P);
+    void (*depth_planes)(const float *depth_mm, size_t n, float wd, float *D, float *V);
+    void (*row_keys)(const float *const *pl, long off, int len, int use_depth, float pen, uint16_t *out);
+} fh_kernel_set;
+
+#define FHK_SET(suffix)                                                                            \
+    {                                                                                              \
+        #suffix, conv_taps_##suffix, normalise_row_##suffix, rgb_channel_##suffix,                  \
+            depth_planes_##suffix, row_keys_##suffix                                               \
+    }
+
+#define FHK_W 4
+#define FHK_SHUFFLE 0
+#define FHK(name) name##_baseline
+#include "perception_c/fh_kernels.h"
+#undef FHK
+#undef FHK_W
+#undef FHK_SHUFFLE
+static const fh_kernel_set kernels_baseline = FHK_SET(baseline);
+
+#if FH_WIDE_KERNELS
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define FHK_W 8
+#define FHK_SHUFFLE 1
+#define FHK(name) name##_avx2
+#include "perception_c/fh_kernels.h"
+#undef FHK
+#undef FHK_W
+#undef FHK_SHUFFLE
+#pragma GCC pop_options
+static const fh_kernel_set kernels_avx2 = FHK_SET(avx2);
+
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512bw,avx512vl")
+#define FHK_W 16
+#define FHK_SHUFFLE 1
+#define FHK(name) name##_avx512
+#include "perception_c/fh_kernels.h"
+#undef FHK
+#undef FHK_W
+#undef FHK_SHUFFLE
+#pragma GCC pop_options
+static const fh_kernel_set kernels_avx512 = FHK_SET(avx512);
+#endif
+
+/* The kernels for this CPU. */
+static const fh_kernel_set *kernels_for_cpu(void)
+{
+#if FH_WIDE_KERNELS
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512vl"))
+        return &kernels_avx512;
+    if (__builtin_cpu_supports("avx2")) return &kernels_avx2;
+#endif
+    return &kernels_baseline;
+}
+
 /* The components (quick-find): lab[] holds every pixel's root directly,
  * so the test of an edge is two independent loads, and the test of the
  * heavier edges in generation order (the filter of the stages) is
@@ -97,7 +163,7 @@ struct fh_segmenter {
     int dx[12], dy[12];
     long off[12];      /* index offset of each direction */
     int use_depth;
-    int avx2;          /* the AVX2 kernels may run here */
+    const struct fh_kernel_set *kern; /* the vector loops for this CPU */
     float pen;         /* weighted depth difference to a pixel without depth */
 
     float    *pl[4];   /* w*h planes: weighted R G B D(mm) */
@@ -200,9 +266,7 @@ fh_segmenter *fh_create(int width, int height, const fh_params *p, char *err, si
     s->w = p->scale == 0.5 ? width / 2 : width;
     s->h = p->scale == 0.5 ? height / 2 : height;
     set_neighbourhood(s);
-#if FH_HAVE_AVX2
-    s->avx2 = __builtin_cpu_supports("avx2");
-#endif
+    s->kern = kernels_for_cpu();
     s->wq[0] = 0.0f;
     for (uint32_t b = 1; b < N_KEYS; b++) {
         const uint32_t bits = Q_MIN_BITS + ((b - 1u) << KEY_SHIFT);
@@ -266,12 +330,24 @@ oom:
 
 const char *fh_kernels(const fh_segmenter *s)
 {
-    return s->avx2 ? "avx2" : "baseline";
+    return s->kern->name;
 }
 
-void fh_use_baseline_kernels(fh_segmenter *s)
+int fh_use_kernels(fh_segmenter *s, const char *name)
 {
-    s->avx2 = 0;
+    const fh_kernel_set *sets[] = {
+        &kernels_baseline,
+#if FH_WIDE_KERNELS
+        __builtin_cpu_supports("avx2") ? &kernels_avx2 : NULL,
+        kernels_for_cpu() == &kernels_avx512 ? &kernels_avx512 : NULL,
+#endif
+    };
+    for (size_t i = 0; i < sizeof sets / sizeof *sets; i++)
+        if (sets[i] && !strcmp(sets[i]->name, name)) {
+            s->kern = sets[i];
+            return 0;
+        }
+    return -1;
 }
 
 /* Reflect-101 border (OpenCV's default): ... 2 1 | 0 1 2 ... n-1 | n-2 ... */
@@ -280,50 +356,6 @@ static inline int reflect101(int i, int n)
     if (n == 1) return 0;
     while (i < 0 || i >= n) i = i < 0 ? -i : 2 * n - 2 - i;
     return i;
-}
-
-/* The vector loops (fh_kernels.h), once for the baseline instruction set
- * and once for AVX2 where the compiler can target it; fh_create picks. */
-#define FHK_W 4
-#define FHK_SHUFFLE 0
-#define FHK(name) name##_base
-#include "perception_c/fh_kernels.h"
-#undef FHK
-#undef FHK_W
-#undef FHK_SHUFFLE
-#if FH_HAVE_AVX2
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#define FHK_W 8
-#define FHK_SHUFFLE 1
-#define FHK(name) name##_avx2
-#include "perception_c/fh_kernels.h"
-#undef FHK
-#undef FHK_W
-#undef FHK_SHUFFLE
-#pragma GCC pop_options
-#endif
-
-static void conv_taps(const fh_segmenter *s, const float *const *rows, float *out)
-{
-#if FH_HAVE_AVX2
-    if (s->avx2) {
-        conv_taps_avx2(rows, s->kernel, s->radius, out, s->w);
-        return;
-    }
-#endif
-    conv_taps_base(rows, s->kernel, s->radius, out, s->w);
-}
-
-static void normalise_row(const fh_segmenter *s, float *out, const float *v, const float *vs)
-{
-#if FH_HAVE_AVX2
-    if (s->avx2) {
-        normalise_row_avx2(out, v, vs, s->w);
-        return;
-    }
-#endif
-    normalise_row_base(out, v, vs, s->w);
 }
 
 /* Where the rows of a plane come from: at scale 1, the frame (channel
@@ -338,27 +370,13 @@ typedef struct {
 
 static void colour_row(const fh_segmenter *s, const uint8_t *rgb, size_t n, int c, float *out)
 {
-    const float wt = (float)s->p.weights[c];
-#if FH_HAVE_AVX2
-    if (s->avx2) {
-        rgb_channel_avx2(rgb, n, c, wt, out);
-        return;
-    }
-#endif
-    rgb_channel_base(rgb, n, c, wt, out);
+    s->kern->rgb_channel(rgb, n, c, (float)s->p.weights[c], out);
 }
 
 /* The weighted depth and the validity of n readings. */
 static void depth_row(const fh_segmenter *s, const float *depth_mm, size_t n, float *D, float *V)
 {
-    const float wd = (float)s->p.weights[3];
-#if FH_HAVE_AVX2
-    if (s->avx2) {
-        depth_planes_avx2(depth_mm, n, wd, D, V);
-        return;
-    }
-#endif
-    depth_planes_base(depth_mm, n, wd, D, V);
+    s->kern->depth_planes(depth_mm, n, (float)s->p.weights[3], D, V);
 }
 
 /* The horizontal pass of row y into out: the row, read from src or from
@@ -379,7 +397,7 @@ static void hpass_row(fh_segmenter *s, const plane_source *src, const float *pla
     }
     const float *rows[2 * MAX_RADIUS + 1];
     for (int j = 0; j <= 2 * r; j++) rows[j] = pad + j;
-    conv_taps(s, rows, out);
+    s->kern->conv_taps(rows, s->kernel, r, out, w);
 }
 
 /* The separable Gaussian of a w x h plane, streamed: rows pass
@@ -411,10 +429,10 @@ static void gaussian_plane(fh_segmenter *s, const plane_source *src, float *img,
             vrows[j] = s->vring + slot;
         }
         float *out = img + (size_t)y * w;
-        conv_taps(s, rows, out);
+        s->kern->conv_taps(rows, s->kernel, r, out, w);
         if (norm) {
-            conv_taps(s, vrows, s->vrow);
-            normalise_row(s, out, norm + (size_t)y * w, s->vrow);
+            s->kern->conv_taps(vrows, s->kernel, r, s->vrow, w);
+            s->kern->normalise_row(out, norm + (size_t)y * w, s->vrow, w);
         }
     }
 }
@@ -480,13 +498,7 @@ static void build_planes(fh_segmenter *s, const uint8_t *rgb, const float *depth
 static void row_keys(const fh_segmenter *s, size_t a0, long off, int len, uint16_t *out)
 {
     const float *pl[5] = { s->pl[0] + a0, s->pl[1] + a0, s->pl[2] + a0, s->pl[3] + a0, s->valid + a0 };
-#if FH_HAVE_AVX2
-    if (s->avx2) {
-        row_keys_avx2(pl, off, len, s->use_depth, s->pen, out);
-        return;
-    }
-#endif
-    row_keys_base(pl, off, len, s->use_depth, s->pen, out);
+    s->kern->row_keys(pl, off, len, s->use_depth, s->pen, out);
 }
 
 /* The merge prefetches the labels of the edges PREFETCH ahead and, as

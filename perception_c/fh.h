@@ -49,14 +49,15 @@ void          fh_destroy(fh_segmenter *s);
 int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm,
                int32_t *labels, fh_stats *stats);
 
-/* The instruction set of fh_segment's vector loops: "avx2" where the
- * compiler and the CPU have it, else "baseline" (SSE2 on x86-64). Every
- * set gives the same labels, bit for bit. */
+/* The instruction set of fh_segment's vector loops: "avx512" or "avx2"
+ * where the compiler and the CPU have it, else "baseline" (SSE2 on
+ * x86-64). Every set gives the same labels, bit for bit. */
 const char *fh_kernels(const fh_segmenter *s);
 
-/* Makes s run the baseline loops even where AVX2 is there: for the test
- * that both give the same labels, and for comparisons. */
-void fh_use_baseline_kernels(fh_segmenter *s);
+/* Makes s run the named set (one fh_kernels() can return) if this CPU
+ * has it: 0, else -1 and s is unchanged. For the test that all sets give
+ * the same labels, and for comparisons. */
+int fh_use_kernels(fh_segmenter *s, const char *name);
 
 /* Adjusted Rand index of two labelings of n pixels (1 = same partition).
  * Allocates its contingency table; for tests and tools, not the frame path. */

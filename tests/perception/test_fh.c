@@ -448,11 +448,11 @@ START_TEST(deterministic)
 }
 END_TEST
 
-/* The AVX2 and the baseline vector loops (fh_kernels.h) must give the
- * same labels bit for bit, on a real frame with its holes and on an odd
- * size whose rows end in scalar tails, for every neighbourhood, at scale 1
- * and 0.5 and without smoothing. On a CPU without AVX2 both runs take the
- * baseline, and the test says so. */
+/* Every set of vector loops the CPU has (fh_kernels.h: AVX-512, AVX2)
+ * must give the baseline's labels bit for bit, on a real frame with its
+ * holes and on an odd size whose rows end in scalar tails, for every
+ * neighbourhood, at scale 1 and 0.5 and without smoothing. A CPU without
+ * them compares the baseline with itself, and the test says so. */
 START_TEST(kernels_give_the_same_labels)
 {
     char names[16][64], path[4096], err[512];
@@ -471,6 +471,7 @@ START_TEST(kernels_give_the_same_labels)
     const struct { int w, h; const uint8_t *rgb; const float *depth; } img[2] = {
         { f->width, f->height, f->rgb, f->depth_mm }, { ow, oh, orgb, odepth }
     };
+    const char *wide[2] = { "avx2", "avx512" };
     const int nbs[3] = { 4, 8, 24 };
     int compared = 0;
     for (int i = 0; i < 2; i++)
@@ -484,20 +485,25 @@ START_TEST(kernels_give_the_same_labels)
                 int32_t *a = malloc(n * sizeof *a), *b = malloc(n * sizeof *b);
                 fh_segmenter *s = fh_create(img[i].w, img[i].h, &p, err, sizeof err);
                 ck_assert_msg(s != NULL, "%s", err);
-                const int wide = strcmp(fh_kernels(s), "baseline") != 0;
-                fh_segment(s, img[i].rgb, img[i].depth, a, NULL);
-                fh_use_baseline_kernels(s);
+                ck_assert_int_eq(fh_use_kernels(s, "baseline"), 0);
                 ck_assert_str_eq(fh_kernels(s), "baseline");
-                fh_segment(s, img[i].rgb, img[i].depth, b, NULL);
+                fh_segment(s, img[i].rgb, img[i].depth, a, NULL);
+                for (int k = 0; k < 2; k++) {
+                    if (fh_use_kernels(s, wide[k]) != 0) continue;
+                    ck_assert_str_eq(fh_kernels(s), wide[k]);
+                    fh_segment(s, img[i].rgb, img[i].depth, b, NULL);
+                    for (size_t j = 0; j < n; j++)
+                        ck_assert_msg(a[j] == b[j], "%s %dx%d nb %d variant %d: pixel %zu: %d vs %d", wide[k],
+                                      img[i].w, img[i].h, nbs[q], variant, j, b[j], a[j]);
+                    compared++;
+                }
+                ck_assert_int_eq(fh_use_kernels(s, "no such set"), -1);
                 fh_destroy(s);
-                for (size_t j = 0; j < n; j++)
-                    ck_assert_msg(a[j] == b[j], "%dx%d nb %d variant %d: pixel %zu: %d vs %d",
-                                  img[i].w, img[i].h, nbs[q], variant, j, a[j], b[j]);
-                compared += wide;
                 free(a);
                 free(b);
             }
     if (!compared) printf("kernels_give_the_same_labels: no AVX2 here, baseline against itself\n");
+    else printf("kernels_give_the_same_labels: %d comparisons with the baseline\n", compared);
     free(orgb);
     free(odepth);
     frame_destroy(f);
