@@ -87,12 +87,13 @@ typedef struct fh_kernel_set {
     void (*rgb_channel)(const uint8_t *rgb, size_t n, int c, float wt, float *P);
     void (*depth_planes)(const float *depth_mm, size_t n, float wd, float *D, float *V);
     void (*row_keys)(const float *const *pl, long off, int len, int use_depth, float pen, uint16_t *out);
+    void (*iota2)(size_t n, int32_t *lab, int32_t *nxt);
 } fh_kernel_set;
 
 #define FHK_SET(suffix)                                                                            \
     {                                                                                              \
         #suffix, conv_taps_##suffix, normalise_row_##suffix, rgb_channel_##suffix,                  \
-            depth_planes_##suffix, row_keys_##suffix                                               \
+            depth_planes_##suffix, row_keys_##suffix, iota2_##suffix                               \
     }
 
 #define FHK_W 4
@@ -719,12 +720,12 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
 
     int32_t *lab = s->lab;
     fh_comp *cp = s->comp;
-    for (size_t i = 0; i < n; i++) {
-        lab[i] = (int32_t)i;
-        cp[i].thr = kk;
-        cp[i].size = 1;
-        s->nxt[i] = (int32_t)i;
-    }
+    /* Every pixel its own component: threshold kk, size 1 (the records
+     * by doubling copies, a plain loop does not vectorise). */
+    s->kern->iota2(n, lab, s->nxt);
+    cp[0] = (fh_comp){ kk, 1 };
+    for (size_t done = 1; done < n; done *= 2)
+        memcpy(cp + done, cp, (done < n - done ? done : n - done) * sizeof *cp);
 
     /* Steps 3 and 4 in stages of increasing weight (Filter-Kruskal): a
      * stage buckets only its keys' edges whose ends are not yet in one
