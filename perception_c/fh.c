@@ -40,6 +40,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
+#endif
 
 /* AVX2 and AVX-512 kernels beside the baseline ones (GCC on x86-64:
  * per-function targets and __builtin_cpu_supports). */
@@ -673,6 +676,55 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
     return 0;
 }
 
+/* Step 5's numbering of pixel i: 0 for a component under min_kept
+ * pixels, else its root's label, the next one when the root has none. */
+static inline void label_pixel(const int32_t *lab, fh_comp *cp, size_t i, int32_t min_kept, int32_t *out,
+                               int32_t *next, int *ignored)
+{
+    const int32_t r = lab[i];
+    if (cp[r].size < min_kept) {
+        out[i] = 0;
+        ++*ignored;
+        return;
+    }
+    int32_t l;
+    memcpy(&l, &cp[r].thr, sizeof l);
+    if (l >= 0) {
+        l = -(*next)++;
+        memcpy(&cp[r].thr, &l, sizeof l);
+    }
+    out[i] = -l;
+}
+
+#if FH_WIDE_KERNELS
+/* The numbering from pixel i on, sixteen pixels at a time (AVX-512: the
+ * roots' records gathered), up to the first sixteen with a root that has
+ * no label yet (those are numbered one by one, in raster order); returns
+ * where it stopped. A frame's few hundred roots make a few hundred stops. */
+__attribute__((target("avx512f"))) static size_t label_runs_avx512(const int32_t *lab, fh_comp *cp, size_t i,
+                                                                 size_t n, int32_t min_kept, int32_t *out,
+                                                                 int *ignored)
+{
+    const int *rec = (const int *)(const void *)cp;   /* (thr bits, size) pairs, read by gathers */
+    const __m512i mk = _mm512_set1_epi32(min_kept), zero = _mm512_setzero_si512();
+    int ign = 0;
+    while (i + 16 <= n) {
+        const __m512i r = _mm512_loadu_si512(lab + i);
+        const __m512i r2 = _mm512_add_epi32(r, r);
+        const __m512i size = _mm512_i32gather_epi32(_mm512_add_epi32(r2, _mm512_set1_epi32(1)), rec, 4);
+        const __m512i bits = _mm512_i32gather_epi32(r2, rec, 4);
+        const __mmask16 small = _mm512_cmplt_epi32_mask(size, mk);
+        const __mmask16 fresh = _mm512_mask_cmpge_epi32_mask((__mmask16)~small, bits, zero);
+        if (fresh) break;
+        _mm512_storeu_si512(out + i, _mm512_maskz_sub_epi32((__mmask16)~small, zero, bits));
+        ign += __builtin_popcount(small);
+        i += 16;
+    }
+    *ignored += ign;
+    return i;
+}
+#endif
+
 int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32_t *labels,
                fh_stats *stats)
 {
@@ -810,20 +862,20 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
     /* The thresholds are done with: a root's thr becomes its label, as
      * the negated int in its bits (a threshold is >= +0, so its bits are
      * >= 0 as an int: not yet numbered). */
-    for (size_t i = 0; i < n; i++) {
-        const int32_t r = lab[i];
-        if (p->small == FH_SMALL_IGNORE && cp[r].size < p->min_size) {
-            out[i] = 0;
-            ignored++;
-            continue;
-        }
-        int32_t l;
-        memcpy(&l, &cp[r].thr, sizeof l);
-        if (l >= 0) {
-            l = -next++;
-            memcpy(&cp[r].thr, &l, sizeof l);
-        }
-        out[i] = -l;
+    const int32_t min_kept = p->small == FH_SMALL_IGNORE ? p->min_size : 0;
+#if FH_WIDE_KERNELS
+    const int wide = s->kern == &kernels_avx512;
+#else
+    const int wide = 0;
+#endif
+    for (size_t i = 0; i < n;) {
+        /* Sixteen at a time up to a root without a label, then those
+         * sixteen one by one (the roots are numbered in raster order). */
+#if FH_WIDE_KERNELS
+        if (wide) i = label_runs_avx512(lab, cp, i, n, min_kept, out, &ignored);
+#endif
+        const size_t end = wide && i + 16 < n ? i + 16 : n;
+        for (; i < end; i++) label_pixel(lab, cp, i, min_kept, out, &next, &ignored);
     }
     if (s->small_labels) {
         ignored = 0;
