@@ -15,7 +15,7 @@
  *      direction), appended to their key's bucket (a chain of BLOCK-edge
  *      blocks from a pool sized at create time: a stable counting sort),
  *      then the FH merge a bucket (one quantised weight) at a time:
- *      quick-find (lab[] is every pixel's root), union by size, the ends
+ *      union-find by size whose block test halves the paths, the ends
  *      prefetched; it stops once the weight passes the largest threshold
  *      given out;
  *   5. small components: ignored (label 0) or merged along the sorted
@@ -90,13 +90,13 @@ typedef struct fh_kernel_set {
     void (*rgb_channel)(const uint8_t *rgb, size_t n, int c, float wt, float *P);
     void (*depth_planes)(const float *depth_mm, size_t n, float wd, float *D, float *V);
     void (*row_keys)(const float *const *pl, long off, int len, int use_depth, float pen, uint16_t *out);
-    void (*iota2)(size_t n, int32_t *lab, int32_t *nxt);
+    void (*iota)(size_t n, int32_t *lab);
 } fh_kernel_set;
 
 #define FHK_SET(suffix)                                                                            \
     {                                                                                              \
         #suffix, conv_taps_##suffix, normalise_row_##suffix, rgb_channel_##suffix,                  \
-            depth_planes_##suffix, row_keys_##suffix, iota2_##suffix                               \
+            depth_planes_##suffix, row_keys_##suffix, iota_##suffix                                \
     }
 
 #define FHK_W 4
@@ -147,13 +147,17 @@ static const fh_kernel_set *kernels_for_cpu(void)
     return &kernels_baseline;
 }
 
-/* The components (quick-find): lab[] holds every pixel's root directly,
- * so the test of an edge is two independent loads, and the test of the
- * heavier edges in generation order (the filter of the stages) is
- * cache-friendly. A join relabels the smaller component's members, found
- * on its circular list nxt[]; a pixel is relabelled about log2 of the
- * sizes it passes through, 2.9 times on average on the real frames. Per
- * root, fh_comp holds the threshold Int(C) + k / |C| and the size. */
+/* The components (union-find): lab[] holds every pixel's parent, a root
+ * its own; a join points the smaller root at the larger (union by size),
+ * O(1). Paths stay short because every test of an edge, in the merge's
+ * block test, replaces both ends' parents by their grandparents (path
+ * halving without a branch; equal grandparents are already one
+ * component), and the stages of the 8 and 24 neighbourhoods halve every
+ * path before they filter. This replaced quick-find (lab[] the root, the
+ * smaller side relabelled along member lists), whose relabelling walks,
+ * 1.8 per pixel, were a fifth of the 4-neighbour time: the merge is now
+ * 20 % faster there and 10 % for 24 neighbours. Per root, fh_comp holds
+ * the threshold Int(C) + k / |C| and the size. */
 typedef struct {
     float   thr;
     int32_t size;
@@ -183,9 +187,8 @@ struct fh_segmenter {
     uint32_t *next_blk; /* n_blocks: the next block of the same bucket */
     size_t    n_blocks;
     uint32_t  free_blk; /* the next unused block of the pool */
-    int32_t  *lab;     /* w*h: the root of each pixel's component */
+    int32_t  *lab;     /* w*h: each pixel's parent (union-find) */
     fh_comp  *comp;    /* w*h: per root: threshold, size */
-    int32_t  *nxt;     /* w*h: circular member lists */
     int32_t  *small_labels;   /* w*h labels at scale 0.5 */
     uint32_t  head[N_KEYS];    /* first block of each bucket */
     uint32_t  wp[N_KEYS];      /* next free pool slot of each bucket, 0 = none */
@@ -229,7 +232,6 @@ void fh_destroy(fh_segmenter *s)
     free(s->next_blk);
     free(s->lab);
     free(s->comp);
-    free(s->nxt);
     free(s->small_labels);
     free(s);
 }
@@ -318,8 +320,7 @@ fh_segmenter *fh_create(int width, int height, const fh_params *p, char *err, si
     s->next_blk = malloc(s->n_blocks * sizeof *s->next_blk);
     s->lab = malloc(n * sizeof *s->lab);
     s->comp = malloc(n * sizeof *s->comp);
-    s->nxt = malloc(n * sizeof *s->nxt);
-    if (!s->ring || !s->vring || !s->vrow || !s->pad || !s->valid || !s->pool || !s->next_blk || !s->lab || !s->comp || !s->nxt)
+    if (!s->ring || !s->vring || !s->vrow || !s->pad || !s->valid || !s->pool || !s->next_blk || !s->lab || !s->comp)
         goto oom;
     if (p->scale == 0.5) {
         s->small_labels = malloc(n * sizeof(int32_t));
@@ -505,40 +506,39 @@ static void row_keys(const fh_segmenter *s, size_t a0, long off, int len, uint16
     s->kern->row_keys(pl, off, len, s->use_depth, s->pen, out);
 }
 
-/* The merge prefetches the labels of the edges PREFETCH ahead and, as
- * it tests an edge's labels, the records of its two roots, which the
- * joins after the block's test then find in cache. */
+/* The merge prefetches the parents of the edges' ends PREFETCH edges
+ * ahead and, as it tests an edge, the records of its two (likely) roots,
+ * which the joins after the block's test then find in cache. */
 #define PREFETCH  16
 
-/* Union by size with relabelling (quick-find): the smaller component's
- * members take the larger's root; returns the root. */
+/* The root of x's component (union-find: lab[] holds parents), the
+ * path halved on the way; x then points at the root. */
+static inline int32_t find_root(int32_t *par, int32_t x)
+{
+    int32_t r = par[x];
+    if (par[r] == r) return r;
+    do {
+        const int32_t g = par[par[r]];
+        par[r] = g;
+        r = g;
+    } while (par[r] != r);
+    par[x] = r;
+    return r;
+}
+
+/* Union by size of roots a and b: the smaller one points at the larger
+ * (a when the sizes are equal: the root the tie rule of the reference
+ * FH gives too), which is returned. */
 static inline int32_t join(fh_segmenter *s, int32_t a, int32_t b)
 {
     fh_comp *c = s->comp;
-    int32_t *lab = s->lab;
     if (c[a].size < c[b].size) {
-        int32_t t = a;
+        const int32_t t = a;
         a = b;
         b = t;
     }
-    int32_t *nxt = s->nxt;
-    const int32_t n = c[a].size + c[b].size;
-    if (c[b].size == 1) {
-        /* Most joins take in a single pixel: its list is itself, no walk. */
-        lab[b] = a;
-        nxt[b] = nxt[a];
-        nxt[a] = b;
-    } else {
-        int32_t i = b;
-        do {
-            lab[i] = a;
-            i = nxt[i];
-        } while (i != b);
-        const int32_t t = nxt[a];
-        nxt[a] = nxt[b];
-        nxt[b] = t;
-    }
-    c[a].size = n;
+    s->lab[b] = a;
+    c[a].size += c[b].size;
     return a;
 }
 
@@ -636,9 +636,10 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
                 mn = nxt == (wp[bn] - 1) / BLOCK ? (int)((wp[bn] - 1) % BLOCK + 1) : (int)BLOCK;
             }
             const uint32_t *en = pool + (size_t)nxt * BLOCK;
-            /* First the edges already inside one component are dropped,
-             * branch-free (they stay inside: components only grow); the
-             * rest is mostly joins and rejections, which predict well. */
+            /* First the edges whose ends have one grandparent are dropped,
+             * branch-free: they are inside one component, and stay inside
+             * (components only grow). The rest is mostly joins and
+             * rejections, which predict well. */
             uint32_t *keep = s->keep;
             int nk = 0;
             for (int j = 0; j < m; j++) {
@@ -650,20 +651,22 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
                 }
                 const uint32_t c = e[j];
                 const int32_t a = (int32_t)(c >> 4);
-                const int32_t la = lab[a], lb = lab[a + s->off[c & 15u]];
+                const long bb = a + s->off[c & 15u];
+                const int32_t la = lab[lab[a]], lb = lab[lab[bb]];
+                lab[a] = la;   /* path halving, for this test and the ones after */
+                lab[bb] = lb;
                 keep[nk] = c;
                 nk += la != lb;
-                /* The roots' records, for the joins after this loop. */
+                /* The (likely) roots' records, for the joins after this loop. */
                 __builtin_prefetch(&cp[la]);
                 __builtin_prefetch(&cp[lb]);
             }
             for (int j = 0; j < nk; j++) {
                 const uint32_t c = keep[j];
                 const int32_t a = (int32_t)(c >> 4);
-                const int32_t ra = lab[a], rb = lab[a + s->off[c & 15u]];
+                const int32_t ra = find_root(lab, a), rb = find_root(lab, a + (int32_t)s->off[c & 15u]);
                 if (ra == rb || wt > cp[ra].thr || wt > cp[rb].thr) continue;
-                /* The new threshold before the join: the divide overlaps
-                 * the relabelling. */
+                /* The new threshold from the sizes already loaded. */
                 const float t = wt + kk / (float)(cp[ra].size + cp[rb].size);
                 const int32_t r = join(s, ra, rb);
                 cp[r].thr = t;
@@ -774,7 +777,7 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
     fh_comp *cp = s->comp;
     /* Every pixel its own component: threshold kk, size 1 (the records
      * by doubling copies, a plain loop does not vectorise). */
-    s->kern->iota2(n, lab, s->nxt);
+    s->kern->iota(n, lab);
     cp[0] = (fh_comp){ kk, 1 };
     for (size_t done = 1; done < n; done *= 2)
         memcpy(cp + done, cp, (done < n - done ? done : n - done) * sizeof *cp);
@@ -806,6 +809,8 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
         if (done && !want_rest) break;
         if (done) hi = N_KEYS;
         size_t at_key = 0;
+        if (nst > 1 && stage > 0)
+            for (size_t i = 0; i < n; i++) lab[i] = lab[lab[i]];   /* halve every path: a sharper filter */
         if (nst > 1)
         FOR_EACH_RUN(s, {
             const uint16_t *kr = s->keys + at_key;
@@ -848,7 +853,7 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
                 const int m = blk == last ? (int)((wp[b] - 1) % BLOCK + 1) : (int)BLOCK;
                 for (int j = 0; j < m; j++) {
                     const int32_t a = (int32_t)(e[j] >> 4);
-                    const int32_t ra = lab[a], rb = lab[a + s->off[e[j] & 15u]];
+                    const int32_t ra = find_root(lab, a), rb = find_root(lab, a + (int32_t)s->off[e[j] & 15u]);
                     if (ra != rb && (cp[ra].size < p->min_size || cp[rb].size < p->min_size))
                         join(s, ra, rb);
                 }
@@ -862,6 +867,8 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
     /* The thresholds are done with: a root's thr becomes its label, as
      * the negated int in its bits (a threshold is >= +0, so its bits are
      * >= 0 as an int: not yet numbered). */
+    /* Every pixel at its root, for the numbering. */
+    for (size_t i = 0; i < n; i++) lab[i] = find_root(lab, (int32_t)i);
     const int32_t min_kept = p->small == FH_SMALL_IGNORE ? p->min_size : 0;
 #if FH_WIDE_KERNELS
     const int wide = s->kern == &kernels_avx512;

@@ -186,8 +186,8 @@ static void FHK(depth_planes)(const float *depth_mm, size_t n, float wd, float *
     }
 }
 
-/* lab[i] = nxt[i] = i for i < n: every pixel its own root and list. */
-static void FHK(iota2)(size_t n, int32_t *lab, int32_t *nxt)
+/* lab[i] = i for i < n: every pixel its own component. */
+static void FHK(iota)(size_t n, int32_t *lab)
 {
     FHK(vi) iota;
     for (int j = 0; j < FHK_W; j++) iota[j] = j;
@@ -195,7 +195,6 @@ static void FHK(iota2)(size_t n, int32_t *lab, int32_t *nxt)
     for (; i + FHK_W <= n; i += FHK_W) {
         const FHK(vi) v = iota + (int32_t)i;
         memcpy(lab + i, &v, sizeof v);
-        memcpy(nxt + i, &v, sizeof v);
     }
-    for (; i < n; i++) lab[i] = nxt[i] = (int32_t)i;
+    for (; i < n; i++) lab[i] = (int32_t)i;
 }
