@@ -2,13 +2,17 @@
  *
  * The frame path, all in buffers sized by fh_create():
  *   1. planes: colour and depth as floats, scaled by the channel weights
- *      (optionally area-halved first, then Gaussian-smoothed; depth is
- *      smoothed by normalised convolution so holes stay holes and do not
- *      pull their neighbours towards zero);
+ *      as the blur reads each row (optionally area-halved first), then
+ *      Gaussian-smoothed; depth is smoothed by normalised convolution so
+ *      holes stay holes and do not pull their neighbours towards zero;
  *   2. the sort key of every edge, a row and a direction at a time (the
- *      quantised squared weight, key_of_q; SSE when there is SSE2, the
- *      same bits as the scalar path, branch-free, no sqrt), counted per
- *      key: the mean weight for auto k and the bounds of the stages;
+ *      quantised squared weight, key_of_q, branch-free, no sqrt), counted
+ *      per key: the mean weight for auto k and the bounds of the stages
+ *      (with one stage, from the buckets' chains afterwards);
+ *   The vector loops of 1 and 2 (and of the components' start and the
+ *   numbering) come in baseline, AVX2 and AVX-512 sets from one source,
+ *   fh_kernels.h, the widest the CPU has chosen at create time; all give
+ *   the same bits.
  *   3-4. in stages of increasing weight (quartiles of the edges for the
  *      8 and 24 neighbourhoods, one stage for 4): the stage's edges whose
  *      ends are not yet in one component, 4 bytes each (pixel << 4 |
@@ -681,10 +685,10 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
 
 /* Step 5's numbering of pixel i: 0 for a component under min_kept
  * pixels, else its root's label, the next one when the root has none. */
-static inline void label_pixel(const int32_t *lab, fh_comp *cp, size_t i, int32_t min_kept, int32_t *out,
+static inline void label_pixel(int32_t *lab, fh_comp *cp, size_t i, int32_t min_kept, int32_t *out,
                                int32_t *next, int *ignored)
 {
-    const int32_t r = lab[i];
+    const int32_t r = find_root(lab, (int32_t)i);
     if (cp[r].size < min_kept) {
         out[i] = 0;
         ++*ignored;
@@ -701,10 +705,11 @@ static inline void label_pixel(const int32_t *lab, fh_comp *cp, size_t i, int32_
 
 #if FH_WIDE_KERNELS
 /* The numbering from pixel i on, sixteen pixels at a time (AVX-512: the
- * roots' records gathered), up to the first sixteen with a root that has
- * no label yet (those are numbered one by one, in raster order); returns
- * where it stopped. A frame's few hundred roots make a few hundred stops. */
-__attribute__((target("avx512f"))) static size_t label_runs_avx512(const int32_t *lab, fh_comp *cp, size_t i,
+ * roots and their records gathered), up to the first sixteen with a root
+ * that has no label yet (those are numbered one by one, in raster order);
+ * returns where it stopped. A frame's few hundred roots make a few
+ * hundred stops. */
+__attribute__((target("avx512f"))) static size_t label_runs_avx512(int32_t *lab, fh_comp *cp, size_t i,
                                                                  size_t n, int32_t min_kept, int32_t *out,
                                                                  int *ignored)
 {
@@ -712,7 +717,15 @@ __attribute__((target("avx512f"))) static size_t label_runs_avx512(const int32_t
     const __m512i mk = _mm512_set1_epi32(min_kept), zero = _mm512_setzero_si512();
     int ign = 0;
     while (i + 16 <= n) {
-        const __m512i r = _mm512_loadu_si512(lab + i);
+        /* The roots: parents gathered until none moves (paths are short
+         * after the merge's halving), stored back. */
+        __m512i r = _mm512_loadu_si512(lab + i);
+        for (;;) {
+            const __m512i up = _mm512_i32gather_epi32(r, lab, 4);
+            if (!_mm512_cmpneq_epi32_mask(up, r)) break;
+            r = up;
+        }
+        _mm512_storeu_si512(lab + i, r);
         const __m512i r2 = _mm512_add_epi32(r, r);
         const __m512i size = _mm512_i32gather_epi32(_mm512_add_epi32(r2, _mm512_set1_epi32(1)), rec, 4);
         const __m512i bits = _mm512_i32gather_epi32(r2, rec, 4);
@@ -867,8 +880,6 @@ int fh_segment(fh_segmenter *s, const uint8_t *rgb, const float *depth_mm, int32
     /* The thresholds are done with: a root's thr becomes its label, as
      * the negated int in its bits (a threshold is >= +0, so its bits are
      * >= 0 as an int: not yet numbered). */
-    /* Every pixel at its root, for the numbering. */
-    for (size_t i = 0; i < n; i++) lab[i] = find_root(lab, (int32_t)i);
     const int32_t min_kept = p->small == FH_SMALL_IGNORE ? p->min_size : 0;
 #if FH_WIDE_KERNELS
     const int wide = s->kern == &kernels_avx512;
