@@ -198,7 +198,7 @@ struct fh_segmenter {
     uint32_t  wp[N_KEYS];      /* next free pool slot of each bucket, 0 = none */
     uint32_t  count[N_KEYS];   /* edges of each key */
     uint16_t *idx;             /* w + 8: the chosen edges of one run */
-    uint32_t  keep[BLOCK];     /* the edges of a block left to merge */
+    int32_t   keep[2 * BLOCK]; /* the edges of a block left to merge: their ends' grandparents */
     _Alignas(16) uint16_t lut_pos[256][8]; /* the set bits of a byte, in order */
     uint8_t   lut_cnt[256];    /* their number */
     float     wq[N_KEYS];      /* the quantised weight of each key */
@@ -530,6 +530,18 @@ static inline int32_t find_root(int32_t *par, int32_t x)
     return r;
 }
 
+/* The root of a component from one of its pixels' ancestors r, the path
+ * halved on the way. */
+static inline int32_t root_from(int32_t *par, int32_t r)
+{
+    while (par[r] != r) {
+        const int32_t g = par[par[r]];
+        par[r] = g;
+        r = g;
+    }
+    return r;
+}
+
 /* Union by size of roots a and b: the smaller one points at the larger
  * (a when the sizes are equal: the root the tie rule of the reference
  * FH gives too), which is returned. */
@@ -644,7 +656,7 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
              * branch-free: they are inside one component, and stay inside
              * (components only grow). The rest is mostly joins and
              * rejections, which predict well. */
-            uint32_t *keep = s->keep;
+            int32_t *keep = s->keep;
             int nk = 0;
             for (int j = 0; j < m; j++) {
                 const int ja = j + PREFETCH;
@@ -659,16 +671,17 @@ static int merge_keys(fh_segmenter *s, unsigned lo, unsigned hi, float kk, float
                 const int32_t la = lab[lab[a]], lb = lab[lab[bb]];
                 lab[a] = la;   /* path halving, for this test and the ones after */
                 lab[bb] = lb;
-                keep[nk] = c;
+                keep[2 * nk] = la;
+                keep[2 * nk + 1] = lb;
                 nk += la != lb;
                 /* The (likely) roots' records, for the joins after this loop. */
                 __builtin_prefetch(&cp[la]);
                 __builtin_prefetch(&cp[lb]);
             }
             for (int j = 0; j < nk; j++) {
-                const uint32_t c = keep[j];
-                const int32_t a = (int32_t)(c >> 4);
-                const int32_t ra = find_root(lab, a), rb = find_root(lab, a + (int32_t)s->off[c & 15u]);
+                /* The roots, from the grandparents the test found (joins
+                 * earlier in the block may have put roots above them). */
+                const int32_t ra = root_from(lab, keep[2 * j]), rb = root_from(lab, keep[2 * j + 1]);
                 if (ra == rb || wt > cp[ra].thr || wt > cp[rb].thr) continue;
                 /* The new threshold from the sizes already loaded. */
                 const float t = wt + kk / (float)(cp[ra].size + cp[rb].size);
