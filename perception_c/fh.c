@@ -515,23 +515,8 @@ static void row_keys(const fh_segmenter *s, size_t a0, long off, int len, uint16
  * which the joins after the block's test then find in cache. */
 #define PREFETCH  16
 
-/* The root of x's component (union-find: lab[] holds parents), the
- * path halved on the way; x then points at the root. */
-static inline int32_t find_root(int32_t *par, int32_t x)
-{
-    int32_t r = par[x];
-    if (par[r] == r) return r;
-    do {
-        const int32_t g = par[par[r]];
-        par[r] = g;
-        r = g;
-    } while (par[r] != r);
-    par[x] = r;
-    return r;
-}
-
-/* The root of a component from one of its pixels' ancestors r, the path
- * halved on the way. */
+/* The root of a component from one of its pixels' ancestors r
+ * (union-find: lab[] holds parents), the path halved on the way. */
 static inline int32_t root_from(int32_t *par, int32_t r)
 {
     while (par[r] != r) {
@@ -539,6 +524,14 @@ static inline int32_t root_from(int32_t *par, int32_t r)
         par[r] = g;
         r = g;
     }
+    return r;
+}
+
+/* The root of pixel x's component; x then points at it. */
+static inline int32_t find_root(int32_t *par, int32_t x)
+{
+    const int32_t r = root_from(par, par[x]);
+    par[x] = r;
     return r;
 }
 
