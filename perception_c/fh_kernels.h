@@ -1,14 +1,16 @@
 /* fh_kernels.h — the vector loops of fh.c, written once and compiled once
- * per instruction set (fh.c includes this file for SSE2 and again, under
- * #pragma GCC target, for AVX2; fh_create picks one from the CPU).
+ * per instruction set (fh.c includes this file for the baseline, SSE2 on
+ * x86-64, and again under #pragma GCC target for AVX2 and for AVX-512;
+ * fh_create picks the widest the CPU has).
  *
  * Before each inclusion the includer defines FHK_W (lanes of a vector of
- * floats) and FHK(name) (the name of this instantiation's functions). The
- * loops use GCC's vector extension, whose adds, multiplies and divides
- * are the IEEE operations lane by lane; ISO C mode contracts none of them
- * into an FMA. Every lane does the operations of the scalar tail in the
- * same order, so all instantiations give the same bits and the labels do
- * not depend on the machine. Each body runs two vectors an iteration:
+ * floats), FHK_SHUFFLE (1 where byte shuffles are single instructions)
+ * and FHK(name) (the name of this instantiation's functions). The loops
+ * use GCC's vector extension, whose adds, multiplies and divides are the
+ * IEEE operations lane by lane; ISO C mode contracts none of them into an
+ * FMA. Every lane does the operations of the scalar tail in the same
+ * order, so all instantiations give the same bits and the labels do not
+ * depend on the machine. The convolution runs two vectors an iteration:
  * independent chains keep the adders busy.
  *
  * Not a normal header: no include guard, on purpose. */
