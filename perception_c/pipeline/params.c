@@ -55,6 +55,7 @@ void params_default(pnc_params *p)
     p->target.object_max_m = 0.3;
     p->target.object_crease_deg = 20;
     p->target.object_min_grow = 1.5;
+    p->target.object_piece_scale = 1.6;   /* docs/perception.md: the tape roll 23 -> 46 % */
     p->target.arm.gather_radius_m = 0.12;
     p->target.arm.torso_radius_m = 0.16;
     p->target.arm.tube_radius_m = 0.06;
@@ -159,6 +160,7 @@ static const key_def keys[] = {
     { "target", "object_max_m", K_DOUBLE, TG(object_max_m), 0.01, 10, NULL },
     { "target", "object_crease_deg", K_DOUBLE, TG(object_crease_deg), 0, 90, NULL },
     { "target", "object_min_grow", K_DOUBLE, TG(object_min_grow), 1, 1000, NULL },
+    { "target", "object_piece_scale", K_DOUBLE, TG(object_piece_scale), 0, 100, NULL },
     { "target", "arm_gather_radius_m", K_DOUBLE, TG(arm.gather_radius_m), 0.01, 1, NULL },
     { "target", "arm_torso_radius_m", K_DOUBLE, TG(arm.torso_radius_m), 0, 1, NULL },
     { "target", "arm_tube_radius_m", K_DOUBLE, TG(arm.tube_radius_m), 0.005, 1, NULL },

@@ -21,6 +21,8 @@ struct target_finder {
     int32_t *queue;            /* w*h: the growth's pixels, in order */
     int32_t *split;            /* w*h: the labels with a segment joined to the person cut
                                   down to its part off the body (split_from_body) */
+    float *reach_m;            /* w*h+1: per label, its farthest valid pixel from the hit
+                                  (object_piece_scale) */
 };
 
 target_finder *target_create(int width, int height)
@@ -38,8 +40,9 @@ target_finder *target_create(int width, int height)
     t->ext_object = malloc(n);
     t->queue = malloc(n * sizeof *t->queue);
     t->split = malloc(n * sizeof *t->split);
+    t->reach_m = malloc((n + 1) * sizeof *t->reach_m);
     t->arm = arm_depth_create(width, height);
-    if (!t->raw || !t->ext || !t->valid_count || !t->region || !t->ext_object || !t->queue || !t->split || !t->arm) {
+    if (!t->raw || !t->ext || !t->valid_count || !t->region || !t->ext_object || !t->queue || !t->split || !t->reach_m || !t->arm) {
         target_destroy(t);
         return NULL;
     }
@@ -56,6 +59,7 @@ void target_destroy(target_finder *t)
     free(t->ext_object);
     free(t->queue);
     free(t->split);
+    free(t->reach_m);
     arm_depth_destroy(t->arm);
     free(t);
 }
@@ -212,15 +216,18 @@ static int concave_step(const frame *f, int xi, int yi, int xj, int yj, double s
 
 /* The object: the segment's valid pixels grown through 8-neighbours (and
  * the pixel beyond a missing one) of continuous depth, off the support,
- * within object_max_m of the hit; FH boundaries crossed only where the
- * surface does not fold inward. Marks t->region and widens box (x0 y0 x1
- * y1, the segment's) to it; the pixels of the seed and the region in
- * n_seed, n_region; returns the steps refused for the bound (> 0: the
- * growth leaked). */
+ * within max_m of the hit; FH boundaries crossed only where the surface
+ * does not fold inward. With piece_reach (per label, its farthest pixel
+ * from the hit), a pixel of an FH segment that reaches farther than max_m
+ * is not entered: the growth takes whole segments. Marks t->region and
+ * widens box (x0 y0 x1 y1, the segment's) to it; the pixels of the seed
+ * and the region in n_seed, n_region; returns the steps refused for the
+ * bound (> 0: the growth leaked). */
 static long grow_object(target_finder *t, const frame *f, const int32_t *labels, const uint8_t *support,
                         int32_t seg, const double hit[3], const target_params *p, const skel_body *body,
-                        double max_m, int box[4], long *n_seed, long *n_region)
+                        double max_m, const float *piece_reach, int box[4], long *n_seed, long *n_region)
 {
+    const size_t n_px = (size_t)t->w * t->h;
     static const int dx[8] = { 1, -1, 0, 0, 1, 1, -1, -1 }, dy[8] = { 0, 0, 1, -1, 1, -1, 1, -1 };
     const int w = t->w, h = t->h;
     const float *d = f->depth_mm;
@@ -246,6 +253,8 @@ static long grow_object(target_finder *t, const frame *f, const int32_t *labels,
                 if (d[j] <= 0) continue;   /* a missing pixel: try the one beyond */
                 if (t->region[j] || (support && support[j])) break;
                 if (fabs(d[j] - zi) > p->object_step_frac * zi * s) break;
+                if (piece_reach && labels[j] > 0 && (size_t)labels[j] <= n_px && piece_reach[labels[j]] > max_m)
+                    break;   /* a piece that reaches out of the bound: another object */
                 double q[3];
                 frame_backproject(f, xj, yj, d[j], q);
                 double e[3] = { q[0] - hit[0], q[1] - hit[1], q[2] - hit[2] };
@@ -271,9 +280,46 @@ static long grow_object(target_finder *t, const frame *f, const int32_t *labels,
 /* A growth that reaches object_max_m from the hit has run into what the
  * object stands in or on (a desk the support planes missed, a bin of
  * clutter: the objects of MANIFEST.md are all smaller); it is retried
- * within half the radius, this many times in all, and then the segment
- * alone is the object. */
+ * within half the radius, this many times in all, and then the object is
+ * the segment's pieces (object_piece_scale, object_pieces) or the segment
+ * alone. */
 #define OBJECT_TRIES 3
+
+/* Per label of labels, the distance of its farthest valid, non-support
+ * pixel from hit into t->reach_m (0 for a label without one). */
+static void label_reach(target_finder *t, const frame *f, const int32_t *labels, const uint8_t *support,
+                        const double hit[3])
+{
+    const size_t n = (size_t)t->w * t->h;
+    memset(t->reach_m, 0, (n + 1) * sizeof *t->reach_m);
+    for (size_t i = 0; i < n; i++) {
+        const int32_t l = labels[i];
+        if (l <= 0 || (size_t)l > n || f->depth_mm[i] <= 0 || (support && support[i])) continue;
+        double q[3];
+        frame_backproject(f, (double)(i % t->w), (double)(i / t->w), f->depth_mm[i], q);
+        double e[3] = { q[0] - hit[0], q[1] - hit[1], q[2] - hit[2] };
+        const float r = (float)sqrt(dot3(e, e));
+        if (r > t->reach_m[l]) t->reach_m[l] = r;
+    }
+}
+
+/* Every growth leaked: the object touches what it stands in with no depth
+ * step or crease between (a white roll flush with a red pack in a bin).
+ * The segment is then taken for a piece of the object, and the object for
+ * the FH segments reached from it that lie wholly within
+ * object_piece_scale x the segment's own reach from the hit: the pieces
+ * around it (its rim, its shaded side, its wrap), not the larger things it
+ * touches. Returns whether that growth stayed in its bound (it then marks
+ * t->region, box, n_seed and n_region as grow_object does). */
+static int object_pieces(target_finder *t, const frame *f, const int32_t *labels, const uint8_t *support,
+                         int32_t seg, const double hit[3], const target_params *p, const skel_body *body,
+                         int box[4], long *n_seed, long *n_region)
+{
+    label_reach(t, f, labels, support, hit);
+    const double max_m = p->object_piece_scale * t->reach_m[seg];
+    if (!(max_m > 0)) return 0;
+    return grow_object(t, f, labels, support, seg, hit, p, body, max_m, t->reach_m, box, n_seed, n_region) == 0;
+}
 
 /* Fills segment, bbox, P_raw, P_extended (with the object) and the
  * robot-frame hit. body: the person, whom the growth must not enter (a
@@ -313,10 +359,17 @@ static void fill_result(target_finder *t, const frame *f, const int32_t *labels,
         long n_seg = 0, n_reg = 0;
         for (; k < OBJECT_TRIES; k++, max_m *= 0.5) {
             memcpy(b, box, sizeof b);
-            if (grow_object(t, f, labels, support, seg, r->hit_cam, p, body, max_m, b, &n_seg, &n_reg) == 0) break;
+            if (grow_object(t, f, labels, support, seg, r->hit_cam, p, body, max_m, NULL, b, &n_seg, &n_reg) == 0)
+                break;
         }
-        if (k < OBJECT_TRIES && (double)n_reg >= p->object_min_grow * (double)n_seg) {
+        int pieces = 0;
+        if (k == OBJECT_TRIES && p->object_piece_scale > 0) {
+            memcpy(b, box, sizeof b);
+            pieces = object_pieces(t, f, labels, support, seg, r->hit_cam, p, body, b, &n_seg, &n_reg);
+        }
+        if ((k < OBJECT_TRIES || pieces) && (double)n_reg >= p->object_min_grow * (double)n_seg) {
             memcpy(box, b, sizeof b);
+            if (pieces) free_box = 0;   /* it leaked: off the pieces, the box may hold clutter */
         } else {   /* still leaking at the smallest bound, or the segment was whole */
             for (size_t i = 0; i < (size_t)w * h; i++)
                 t->region[i] = labels[i] == seg && f->depth_mm[i] > 0 && !(support && support[i]);

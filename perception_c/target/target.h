@@ -40,12 +40,16 @@
  * touch meet in a concave crease; a print on one face does not). A growth
  * that reaches object_max_m has leaked into what the object stands in or
  * on; it is retried within half the radius, and after the third the
- * segment alone is the object. The segment also stays the object when the
+ * object is the segment and the FH segments reached from it (the same
+ * steps) that lie wholly within object_piece_scale x the segment's own
+ * reach from the hit (its pieces: a rim, a shaded side, a wrap), or, when
+ * that growth leaks too, the segment alone. The segment also stays the object when the
  * growth adds less than object_min_grow x its pixels (it was whole: the
  * rest is the rim at the table). P_extended is then the valid pixels of
  * the object's and the segment's bounding box, and object marks which of
- * them are the object, and which lie in the segment's box (where the
- * grasp's connected filter may still grow, as without an object).
+ * them are the object and which lie in the segment's box (where the
+ * grasp's connected filter may still grow, as without an object; not
+ * after a leak).
  *
  * A ray or clicked pixel that meets a hole (no depth, or a speck of
  * segment 0) takes the object point nearest to it in angle within
@@ -133,6 +137,10 @@ typedef struct {
     double object_min_grow;   /* the grown object replaces the segment only when it has
                                  at least this many times its pixels: the segment was a
                                  fragment (1.5) */
+    double object_piece_scale; /* when every growth leaked, the object is the segment and the
+                                 FH segments reached from it that lie wholly within this x
+                                 the segment's farthest pixel from the hit (its pieces);
+                                 0 = off, the segment alone (1.6) */
     target_arm_params arm;    /* ray = arm_depth: the arm_* keys (arm_depth.h) */
 } target_params;
 
@@ -164,8 +172,9 @@ typedef struct {
                                   segment's box (NULL: not grown) */
     size_t n_object;           /* points with bit 0 */
     int    object_tries;       /* growths leaked (reached object_max_m) before the one kept,
-                                  each within half the last radius; -1: all leaked, the
-                                  object is the segment */
+                                  each within half the last radius; 3: all leaked, the
+                                  object is the segment's pieces (object_piece_scale); -1:
+                                  those leaked too, the object is the segment */
     int    snapped;            /* the ray or pixel met a hole: the hit is the nearest
                                   object pixel within miss_cone_deg of it */
     double snap_deg;           /* the angle from the asked-for ray to the hit */

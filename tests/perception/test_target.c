@@ -613,6 +613,73 @@ START_TEST(segment_joined_to_the_arm_is_cut_to_the_object)
 }
 END_TEST
 
+/* A piece of an object touching what it lies in with no depth step or
+ * crease: a disc (label 1, radius 8 px) in a ring (label 2, 8-11 px) on a
+ * flat wall (label 3) at one depth, every growth reaching object_max_m.
+ * The object is then the disc and the pieces that lie wholly within
+ * object_piece_scale x the disc's reach (8 px at fx 150 and 1 m: the ring
+ * reaches 11/8 of it), never the wall; off, or with the ring reaching
+ * out of the bound, the disc alone. */
+START_TEST(leaked_growth_keeps_the_pieces_within_the_segment_reach)
+{
+    static int32_t labels[W * H];
+    frame *f = frame_create();
+    ck_assert_int_eq(frame_resize(f, W, H), 0);
+    f->cam = (camera_intrinsics){ 150, 150, 100, 75, 0.001 };
+    long n_disc = 0, n_ring = 0;
+    for (int v = 0; v < H; v++)
+        for (int u = 0; u < W; u++) {
+            const int i = v * W + u, r2 = (u - 100) * (u - 100) + (v - 75) * (v - 75);
+            f->depth_mm[i] = 1000.0f;
+            labels[i] = r2 <= 64 ? 1 : r2 <= 121 ? 2 : 3;
+            n_disc += labels[i] == 1;
+            n_ring += labels[i] == 2;
+        }
+    pnc_params P;
+    params_default(&P);
+    P.target.support_fraction = 1;   /* the wall is not the table here: the labels are given */
+    target_finder *t = target_create(W, H);
+    ck_assert_ptr_nonnull(t);
+    target_result r;
+    char err[256];
+    const double scales[4] = { 1.38, 1.37, 0, 1.6 };
+    for (int pass = 0; pass < 4; pass++) {
+        P.target.object_piece_scale = scales[pass];
+        if (pass == 3)   /* the ring widened to 14 px: it reaches out of 1.6 x 8 px */
+            for (int i = 0; i < W * H; i++) {
+                const int u = i % W, v = i / W, r2 = (u - 100) * (u - 100) + (v - 75) * (v - 75);
+                if (labels[i] == 3 && r2 <= 196) labels[i] = 2;
+            }
+        ck_assert_int_eq(target_from_pixel(t, f, labels, NULL, 100, 75, &P.target, &r, err, sizeof err), PNC_OK);
+        ck_assert_int_eq(r.segment, 1);
+        ck_assert_ptr_nonnull(r.object);
+        long on[4] = { 0, 0, 0, 0 }, free_box = 0;
+        for (size_t k = 0; k < r.n_extended; k++) {
+            const target_point *tp = &r.p_extended[k];
+            const int32_t l = labels[tp->v * W + tp->u];
+            if (r.object[k] & 1) on[l]++;
+            free_box += (r.object[k] & 2) != 0;
+        }
+        ck_assert_int_eq(on[1], n_disc);
+        ck_assert_int_eq(on[3], 0);
+        ck_assert_int_eq(free_box, 0);   /* every growth leaked: no free box */
+        if (pass == 0) {
+            ck_assert_int_eq(r.object_tries, 3);
+            ck_assert_int_eq(on[2], n_ring);
+            ck_assert_int_eq((long)r.n_object, n_disc + n_ring);
+            ck_assert_int_eq(r.object_bbox[0], 89);
+            ck_assert_int_eq(r.object_bbox[3], 86);
+        } else {
+            ck_assert_int_eq(r.object_tries, -1);
+            ck_assert_int_eq(on[2], 0);
+            ck_assert_int_eq((long)r.n_object, n_disc);
+        }
+    }
+    target_destroy(t);
+    frame_destroy(f);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("target");
@@ -627,6 +694,7 @@ int main(void)
     tcase_add_test(tc, tracking_failures_and_fallback);
     tcase_add_test(tc, body_model_geometry);
     tcase_add_test(tc, segment_joined_to_the_arm_is_cut_to_the_object);
+    tcase_add_test(tc, leaked_growth_keeps_the_pieces_within_the_segment_reach);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
