@@ -282,7 +282,7 @@ static int two_cloud_grow(cloud_filter *cf, const float (*raw)[3], int n_raw, co
         int spare_raw = 2 * raw_on > n_seed;   /* a flat object: keep its points */
         for (int i = 0; i < n_ext; i++)
             if (plane_dist(pl, ext[i]) <= p->plane_dist_m &&
-                !(spare_raw && (cf->flag[i] & F_RAW)))
+                !(spare_raw && (cf->flag[i] & F_RAW)) && !(object && (object[i] & 4)))
                 cf->flag[i] |= F_REMOVED;
         if (plane)
             memcpy(plane, pl, sizeof pl);

@@ -52,9 +52,13 @@ int cloud_two_cloud_connected(cloud_filter *cf, const float (*raw)[3], int n_raw
                               const cloud_connected_params *p, float plane[4], int *keep);
 
 /* The same seeded with the target's object (target.h): bit 0 of object[i]
- * marks ext's points on it, bit 1 those in the segment's box. The points
- * with bit 0 are the seeds in place of raw, the plane is fitted to the
- * others, and growth never reaches a point with neither bit. */
+ * marks ext's points on it, bit 1 those in the segment's box, bit 2 the
+ * object's points its growth added to the segment. The points with bit 0
+ * are the seeds in place of raw, the plane is fitted to the others, growth
+ * never reaches a point with neither bit, and a point with bit 2 is not
+ * dropped with the plane (the growth already kept off the support planes,
+ * support.h, whose band is narrower: the plane's would cut a flat piece
+ * of the object lying on it, a wrap, a second time). */
 int cloud_two_cloud_object(cloud_filter *cf, const float (*raw)[3], int n_raw,
                            const float (*ext)[3], int n_ext, const uint8_t *object,
                            const cloud_connected_params *p, float plane[4], int *keep);

@@ -390,7 +390,8 @@ static void fill_result(target_finder *t, const frame *f, const int32_t *labels,
             if (grow) {
                 no += t->region[i];
                 const int in_seg_box = free_box && x >= x0 && x <= x1 && y >= y0 && y <= y1;
-                t->ext_object[ne] = (uint8_t)(t->region[i] | (in_seg_box ? 2 : 0));
+                const int grown = t->region[i] && labels[i] != seg;
+                t->ext_object[ne] = (uint8_t)(t->region[i] | (in_seg_box ? 2 : 0) | (grown ? 4 : 0));
             }
             target_point *tp = &t->ext[ne++];
             tp->xyz[0] = (float)q[0];

@@ -47,9 +47,9 @@
  * growth adds less than object_min_grow x its pixels (it was whole: the
  * rest is the rim at the table). P_extended is then the valid pixels of
  * the object's and the segment's bounding box, and object marks which of
- * them are the object and which lie in the segment's box (where the
- * grasp's connected filter may still grow, as without an object; not
- * after a leak).
+ * them are the object, which lie in the segment's box (where the grasp's
+ * connected filter may still grow, as without an object; not after a
+ * leak), and which the growth added.
  *
  * A ray or clicked pixel that meets a hole (no depth, or a speck of
  * segment 0) takes the object point nearest to it in angle within
@@ -169,7 +169,8 @@ typedef struct {
     const target_point *p_raw;      size_t n_raw;
     const target_point *p_extended; size_t n_extended;
     const uint8_t *object;     /* per P_extended point: bit 0 on the object, bit 1 inside the
-                                  segment's box (NULL: not grown) */
+                                  segment's box, bit 2 on the object but not the segment
+                                  (added by the growth) (NULL: not grown) */
     size_t n_object;           /* points with bit 0 */
     int    object_tries;       /* growths leaked (reached object_max_m) before the one kept,
                                   each within half the last radius; 3: all leaked, the

@@ -268,6 +268,62 @@ START_TEST(test_object_filter_stays_on_the_object)
 }
 END_TEST
 
+START_TEST(test_object_filter_keeps_grown_points_on_the_plane)
+{
+    /* A box on a table, the whole box the object: its bottom 8 mm lie in
+     * the plane's band and are dropped with it, unless marked as grown
+     * (bit 2: the target's growth, already kept off the support, chose
+     * them). The table stays out either way. */
+    rigid3 T;
+    rigid3_thesis_default(&T);
+    synth_cloud ext, raw;
+    synth_init(&ext, 60000);
+    synth_init(&raw, 20000);
+    uint64_t rng = 9;
+    double lo[3] = { 0.95, -0.05, 0.0 }, hi[3] = { 1.05, 0.05, 0.08 };
+    synth_box_visible(&ext, lo, hi, 0.004, 0.0, &rng);
+    int n_box = ext.n;
+    double to[3] = { 0.85, -0.15, 0.0 }, tu[3] = { 0.3, 0, 0 }, tv[3] = { 0, 0.3, 0 };
+    synth_rect(&ext, to, tu, tv, 0.004, 0.0, &rng);
+    int n_low = 0;
+    uint8_t *obj = calloc((size_t)ext.n, 1);
+    for (int i = 0; i < n_box; i++) {
+        obj[i] = 1;
+        if (ext.p[i][2] > 0.079f) memcpy(raw.p[raw.n++], ext.p[i], sizeof raw.p[0]);
+        n_low += ext.p[i][2] <= 0.006f;
+    }
+    ck_assert_int_gt(n_low, 20);
+    synth_to_camera(&T, &ext, 0);
+    synth_to_camera(&T, &raw, 0);
+    cloud_filter *cf = cloud_filter_create(ext.n);
+    int *keep = malloc(ext.n * sizeof *keep);
+    cloud_connected_params p = { 0.008f, 200, 0.3f, 0.01f, 0.0f, { 0, 0, 0 }, { 0, 0, 0 }, 25.0f };
+    float plane[4];
+    int kept[2], table[2];
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1)
+            for (int i = 0; i < n_box; i++) obj[i] |= 4;
+        int n = cloud_two_cloud_object(cf, (const float (*)[3])raw.p, raw.n, (const float (*)[3])ext.p, ext.n,
+                                       obj, &p, plane, keep);
+        kept[pass] = table[pass] = 0;
+        for (int i = 0; i < n; i++) {
+            kept[pass] += keep[i] < n_box;
+            table[pass] += keep[i] >= n_box;
+        }
+        ck_assert_float_eq_tol(plane[3], 1.0591f, 1e-3f);   /* the table */
+    }
+    ck_assert_int_eq(table[0], 0);
+    ck_assert_int_eq(table[1], 0);
+    ck_assert_int_eq(kept[1], n_box);                  /* grown: every box point */
+    ck_assert_int_le(kept[0], n_box - n_low);          /* not: the bottom band dropped */
+    cloud_filter_destroy(cf);
+    free(keep);
+    free(obj);
+    synth_free(&ext);
+    synth_free(&raw);
+}
+END_TEST
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -615,6 +671,7 @@ int main(void)
     tcase_add_test(tc, test_index_matches_brute_force);
     tcase_add_test(tc, test_two_cloud_thesis_threshold);
     tcase_add_test(tc, test_object_filter_stays_on_the_object);
+    tcase_add_test(tc, test_object_filter_keeps_grown_points_on_the_plane);
     tcase_add_test(tc, test_sor_removes_outliers_e4);
     tcase_add_test(tc, test_uniform_filter_spacing);
     tcase_add_test(tc, test_connected_filter_drops_table_and_neighbour);

@@ -21,15 +21,6 @@
 #define MIN_COVER  0.40
 #define MIN_INSIDE 0.90
 
-/* The one target short of MIN_COVER: the tape roll lies in a bin of
- * touching clutter, every growth of its object reaches object_max_m and
- * the segment alone is kept (docs/perception.md, "Whole objects"). Its
- * figure today is the floor, so that it cannot get worse unseen. */
-static double min_cover(const char *folder, int u, int v)
-{
-    return strcmp(folder, "arc_bin") == 0 && u == 387 && v == 262 ? 0.20 : MIN_COVER;
-}
-
 static const char *real_root(void)
 {
     const char *e = getenv("PNC_REAL_DATA");
@@ -145,7 +136,6 @@ START_TEST(test_click_targets_grasp_inside_box)
     double (*pts)[2] = malloc(640 * 480 * sizeof *pts), (*hull)[2] = malloc((640 * 480 + 1) * sizeof *hull);
     ck_assert(pl && f && g && raw && ext && pts && hull);
     char failures[4096] = "";
-    int n_whole = 0;
     for (int k = 0; k < n; k++) {
         const click *c = &clicks[k];
         char dir[4200], err[512];
@@ -190,8 +180,7 @@ START_TEST(test_click_targets_grasp_inside_box)
         printf("real %-12s %3d,%3d: cloud %5d points, hull covers %5.1f %% of the box, %5.1f %% inside it; "
                "grasp at %.0f,%.0f\n", c->folder, c->u, c->v, r.n_cloud, 100.0 * cover, 100.0 * inside,
                uv[0], uv[1]);
-        n_whole += cover >= MIN_COVER && inside >= MIN_INSIDE;
-        if (cover < min_cover(c->folder, c->u, c->v) || inside < MIN_INSIDE) {
+        if (cover < MIN_COVER || inside < MIN_INSIDE) {
             size_t l = strlen(failures);
             snprintf(failures + l, sizeof failures - l, " %s %d,%d (%.0f %% / %.0f %%)", c->folder, c->u,
                      c->v, 100.0 * cover, 100.0 * inside);
@@ -210,7 +199,6 @@ START_TEST(test_click_targets_grasp_inside_box)
     }
     ck_assert_msg(failures[0] == 0, "object cloud not the whole object (cover %.0f %%, inside %.0f %% needed):%s",
                   100.0 * MIN_COVER, 100.0 * MIN_INSIDE, failures);
-    ck_assert_int_ge(n_whole, n - 1);
     free(raw);
     free(ext);
     free(pts);

@@ -653,12 +653,14 @@ START_TEST(leaked_growth_keeps_the_pieces_within_the_segment_reach)
         ck_assert_int_eq(target_from_pixel(t, f, labels, NULL, 100, 75, &P.target, &r, err, sizeof err), PNC_OK);
         ck_assert_int_eq(r.segment, 1);
         ck_assert_ptr_nonnull(r.object);
-        long on[4] = { 0, 0, 0, 0 }, free_box = 0;
+        long on[4] = { 0, 0, 0, 0 }, grown = 0, free_box = 0;
         for (size_t k = 0; k < r.n_extended; k++) {
             const target_point *tp = &r.p_extended[k];
             const int32_t l = labels[tp->v * W + tp->u];
             if (r.object[k] & 1) on[l]++;
+            grown += (r.object[k] & 4) != 0;
             free_box += (r.object[k] & 2) != 0;
+            ck_assert((r.object[k] & 4) == 0 || l == 2);   /* grown: off the segment */
         }
         ck_assert_int_eq(on[1], n_disc);
         ck_assert_int_eq(on[3], 0);
@@ -666,12 +668,14 @@ START_TEST(leaked_growth_keeps_the_pieces_within_the_segment_reach)
         if (pass == 0) {
             ck_assert_int_eq(r.object_tries, 3);
             ck_assert_int_eq(on[2], n_ring);
+            ck_assert_int_eq(grown, n_ring);
             ck_assert_int_eq((long)r.n_object, n_disc + n_ring);
             ck_assert_int_eq(r.object_bbox[0], 89);
             ck_assert_int_eq(r.object_bbox[3], 86);
         } else {
             ck_assert_int_eq(r.object_tries, -1);
             ck_assert_int_eq(on[2], 0);
+            ck_assert_int_eq(grown, 0);
             ck_assert_int_eq((long)r.n_object, n_disc);
         }
     }
