@@ -169,6 +169,7 @@ static void print_json(const char *dir, const target_result *t, const grasp_resu
     cJSON_AddItemToObject(tg, "hit_px", cJSON_CreateIntArray(hit, 2));
     if (t->snapped) cJSON_AddNumberToObject(tg, "snapped_deg", t->snap_deg);
     if (t->split_px > 0) cJSON_AddNumberToObject(tg, "split_px", (double)t->split_px);
+    if (t->tip_trim_m > 0) cJSON_AddNumberToObject(tg, "tip_trim_m", t->tip_trim_m);
     if (t->object) {
         cJSON_AddNumberToObject(tg, "object", (double)t->n_object);
         cJSON_AddNumberToObject(tg, "object_tries", t->object_tries);
@@ -231,6 +232,7 @@ static void print_kv(const target_result *t, const grasp_result *r, const pipeli
            t->bbox[0], t->bbox[1], t->bbox[2], t->bbox[3]);
     if (t->snapped) printf("snapped_deg=%.2f\n", t->snap_deg);
     if (t->split_px > 0) printf("split_px=%ld\n", t->split_px);
+    if (t->tip_trim_m > 0) printf("tip_trim_m=%.4f\n", t->tip_trim_m);
     if (t->object) printf("object=%zu\nobject_tries=%d\n", t->n_object, t->object_tries);
     printf("cloud_raw=%d\ncloud_extended=%d\ncloud_two_cloud=%d\ncloud_sor=%d\ncloud_final=%d\n",
            r->n_raw, r->n_ext, r->n_filtered, r->n_sor, r->n_cloud);

@@ -18,7 +18,9 @@ static void usage(FILE *out)
           "hit_robot_m=, bbox=, the grown object's object=, object_tries=,\n"
           "object_bbox=, snapped_deg= when the ray or pixel met a hole and the\n"
           "nearest object pixel within the miss cone was taken, and split_px= when\n"
-          "the hit segment was joined to the person and cut to its part off the body; writes DIR/labels.png, DIR/segments.png and\n"
+          "the hit segment was joined to the person and cut to its part off the body,\n"
+          "tip_trim_m= when an object at the fingertip was cut off the arm's end;\n"
+          "writes DIR/labels.png, DIR/segments.png and\n"
           "DIR/target.png (ray, hit, segment and its box drawn).\n"
           "  --target-pixel u,v    use this pixel instead of the skeleton\n"
           "  --ray elbow|eye|arm|arm_depth\n"
@@ -59,6 +61,7 @@ int cmd_target(int argc, char **argv)
     if (r.ray_note[0]) printf("ray_note=%s\n", r.ray_note);
     if (r.snapped) printf("snapped_deg=%.2f\n", r.snap_deg);
     if (r.split_px > 0) printf("split_px=%ld\n", r.split_px);
+    if (r.tip_trim_m > 0) printf("tip_trim_m=%.4f\n", r.tip_trim_m);
     if (r.object) printf("object=%zu\nobject_tries=%d\nobject_bbox=%d,%d,%d,%d\n", r.n_object, r.object_tries,
                          r.object_bbox[0], r.object_bbox[1], r.object_bbox[2], r.object_bbox[3]);
     if (r.ray_kind == TARGET_RAY_ARM_DEPTH) printf("arm_points=%d\n", r.arm_points);

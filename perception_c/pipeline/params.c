@@ -50,6 +50,9 @@ void params_default(pnc_params *p)
     p->target.skeleton_frame = 0;
     p->target.body_segment_frac = 0.5;
     p->target.body_split_min_px = 30;
+    p->target.tip_free_past_m = 0;
+    p->target.tip_short_max_m = 0.10;
+    p->target.tip_trim_max_m = 0.06;
     p->target.miss_cone_deg = 8;
     p->target.object_step_frac = 0.005;
     p->target.object_max_m = 0.3;
@@ -155,6 +158,9 @@ static const key_def keys[] = {
     { "target", "skeleton_frame", K_INT, TG(skeleton_frame), 0, 100000000, NULL },
     { "target", "body_segment_frac", K_DOUBLE, TG(body_segment_frac), 0, 1, NULL },
     { "target", "body_split_min_px", K_INT, TG(body_split_min_px), 0, 100000000, NULL },
+    { "target", "tip_free_past_m", K_DOUBLE, TG(tip_free_past_m), -1, 1, NULL },
+    { "target", "tip_short_max_m", K_DOUBLE, TG(tip_short_max_m), -1, 1, NULL },
+    { "target", "tip_trim_max_m", K_DOUBLE, TG(tip_trim_max_m), 0, 0.15, NULL },
     { "target", "miss_cone_deg", K_DOUBLE, TG(miss_cone_deg), 0, 45, NULL },
     { "target", "object_step_frac", K_DOUBLE, TG(object_step_frac), 0, 1, NULL },
     { "target", "object_max_m", K_DOUBLE, TG(object_max_m), 0.01, 10, NULL },

@@ -69,24 +69,64 @@ static double dot3(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-int target_inside_body(const skel_body *b, const target_params *p, const double q[3])
+/* The joints of the pointing (left) arm and hand. */
+static int is_pointing_arm_joint(int j)
+{
+    return j == SKEL_SHOULDER_LEFT || j == SKEL_ELBOW_LEFT || j == SKEL_WRIST_LEFT ||
+           j == SKEL_HAND_LEFT || j == SKEL_HAND_TIP_LEFT || j == SKEL_THUMB_LEFT;
+}
+
+/* The body model of b; with free_arm, without the pointing arm's spheres
+ * and capsules (those whose joints are all the left arm's). */
+static int inside_body_model(const skel_body *b, const target_params *p, const double q[3], int free_arm)
 {
     static const int hands[] = { SKEL_HAND_LEFT, SKEL_HAND_TIP_LEFT, SKEL_THUMB_LEFT,
                                  SKEL_HAND_RIGHT, SKEL_HAND_TIP_RIGHT, SKEL_THUMB_RIGHT };
     const double hr2 = p->hand_radius_m * p->hand_radius_m;
     const double br2 = p->body_radius_m * p->body_radius_m;
     for (size_t i = 0; i < sizeof hands / sizeof hands[0]; i++) {
+        if (free_arm && is_pointing_arm_joint(hands[i])) continue;
         const skel_joint *j = &b->joints[hands[i]];
         if (j->tracking == SKEL_NOT_TRACKED) continue;
         double d[3] = { q[0] - j->cam[0], q[1] - j->cam[1], q[2] - j->cam[2] };
         if (dot3(d, d) <= hr2) return 1;
     }
     for (int i = 0; i < SKEL_BONES; i++) {
+        if (free_arm && is_pointing_arm_joint(skel_bones[i][0]) && is_pointing_arm_joint(skel_bones[i][1]))
+            continue;
         const skel_joint *a = &b->joints[skel_bones[i][0]], *c = &b->joints[skel_bones[i][1]];
         if (a->tracking == SKEL_NOT_TRACKED || c->tracking == SKEL_NOT_TRACKED) continue;
         if (skel_seg_dist2(q, a->cam, c->cam) <= br2) return 1;
     }
     return 0;
+}
+
+int target_inside_body(const skel_body *b, const target_params *p, const double q[3])
+{
+    return inside_body_model(b, p, q, 0);
+}
+
+/* The body model as the ray's search applies it. With the arm_depth ray
+ * the arm's own points end at the ray's origin (their hand end: the
+ * measured fingertip), so a point more than tip_free_past_m beyond it
+ * along the ray is not the pointing arm, whatever the noisy joints' 9 cm
+ * capsules and 7 cm hand spheres say: only the rest of the body excludes
+ * it. The object a finger nearly touches lies there. */
+typedef struct {
+    const skel_body     *b;
+    const target_params *p;
+    int                  free_past;  /* 1: the measured arm end frees what lies beyond */
+    const double        *o, *d;      /* the ray: origin (the arm's end), unit direction */
+} body_model;
+
+static int body_has(const body_model *m, const double q[3])
+{
+    int free_arm = 0;
+    if (m->free_past) {
+        double v[3] = { q[0] - m->o[0], q[1] - m->o[1], q[2] - m->o[2] };
+        free_arm = dot3(v, m->d) > m->p->tip_free_past_m;
+    }
+    return inside_body_model(m->b, m->p, q, free_arm);
 }
 
 /* Counts valid-depth pixels per label; returns the total. Labels outside
@@ -224,7 +264,7 @@ static int concave_step(const frame *f, int xi, int yi, int xj, int yj, double s
  * and the region in n_seed, n_region; returns the steps refused for the
  * bound (> 0: the growth leaked). */
 static long grow_object(target_finder *t, const frame *f, const int32_t *labels, const uint8_t *support,
-                        int32_t seg, const double hit[3], const target_params *p, const skel_body *body,
+                        int32_t seg, const double hit[3], const target_params *p, const body_model *body,
                         double max_m, const float *piece_reach, int box[4], long *n_seed, long *n_region)
 {
     const size_t n_px = (size_t)t->w * t->h;
@@ -259,7 +299,7 @@ static long grow_object(target_finder *t, const frame *f, const int32_t *labels,
                 frame_backproject(f, xj, yj, d[j], q);
                 double e[3] = { q[0] - hit[0], q[1] - hit[1], q[2] - hit[2] };
                 if (dot3(e, e) > max2) { bounded++; break; }
-                if (body && target_inside_body(body, p, q)) break;   /* a segment split off the person */
+                if (body && body_has(body, q)) break;   /* a segment split off the person */
                 if (labels[j] != labels[i] && labels[j] > 0 && labels[i] > 0 &&
                     concave_step(f, x, y, xj, yj, sin_crease))
                     break;
@@ -312,7 +352,7 @@ static void label_reach(target_finder *t, const frame *f, const int32_t *labels,
  * touches. Returns whether that growth stayed in its bound (it then marks
  * t->region, box, n_seed and n_region as grow_object does). */
 static int object_pieces(target_finder *t, const frame *f, const int32_t *labels, const uint8_t *support,
-                         int32_t seg, const double hit[3], const target_params *p, const skel_body *body,
+                         int32_t seg, const double hit[3], const target_params *p, const body_model *body,
                          int box[4], long *n_seed, long *n_region)
 {
     label_reach(t, f, labels, support, hit);
@@ -325,7 +365,7 @@ static int object_pieces(target_finder *t, const frame *f, const int32_t *labels
  * robot-frame hit. body: the person, whom the growth must not enter (a
  * segment that was split off them), or NULL. */
 static void fill_result(target_finder *t, const frame *f, const int32_t *labels, const uint8_t *support,
-                        int32_t seg, const target_params *p, const skel_body *body, target_result *r)
+                        int32_t seg, const target_params *p, const body_model *body, target_result *r)
 {
     const int w = t->w, h = t->h;
     int x0 = w, y0 = h, x1 = -1, y1 = -1;
@@ -593,6 +633,7 @@ typedef struct {
     const skel_body     *b;
     const target_params *p;
     const double        *o, *d;          /* the ray */
+    body_model           m;              /* the body model along it */
     long                 total;          /* valid pixels (is_support) */
     double               rr2;            /* ray_radius_m^2 */
     double               tan2_select;    /* select = angle: the cone of the first surface */
@@ -616,7 +657,7 @@ static void consider_for_cone(const ray_search *s, size_t i, const double q[3], 
     if (a2 >= *cone_a2)
         return;
     int32_t l = s->labels[i];
-    if (background_label(s, i, l) || rejected(reject, n_reject, l) || target_inside_body(s->b, s->p, q))
+    if (background_label(s, i, l) || rejected(reject, n_reject, l) || body_has(&s->m, q))
         return;
     *cone_a2 = a2;
     h->cone_lambda = lam;
@@ -652,7 +693,7 @@ static ray_hits scan_ray(const ray_search *s, const int32_t *reject, int n_rejec
             double a2 = perp2 / (lam * lam);
             double key = !by_angle || a2 <= s->tan2_select ? d2 : SELECT_OUTSIDE + a2;
             if (key >= best_key && d2 >= bg_d2) continue;
-            if (target_inside_body(s->b, s->p, q)) continue;
+            if (body_has(&s->m, q)) continue;
             int32_t l = s->labels[i];
             if (rejected(reject, n_reject, l)) continue;
             if (background_label(s, i, l)) {
@@ -711,7 +752,7 @@ static long split_from_body(const ray_search *s, long hit)
             if (s->seen[j] || s->labels[j] != seg || d[j] <= 0) continue;
             double q[3];
             frame_backproject(s->f, xj, yj, d[j], q);
-            if (target_inside_body(s->b, s->p, q)) continue;
+            if (body_has(&s->m, q)) continue;
             s->seen[j] = 1;
             s->queue[tail++] = (int32_t)j;
         }
@@ -742,6 +783,108 @@ static ray_hits find_hit(const ray_search *s)
     }
 }
 
+/* Whether the ray's origin is the measured end of the pointing arm: the
+ * arm_depth ray (not its fallback), and its origin no more than
+ * tip_short_max_m short of the HandTipLeft joint along the ray (an arm
+ * cut short, at a gap where the hand is occluded, would free the hand). */
+static int arm_end_measured(const skel_body *b, const target_params *p, const target_result *r)
+{
+    if (p->tip_free_past_m < 0 || r->ray_kind != TARGET_RAY_ARM_DEPTH) return 0;
+    const double *tip = b->joints[SKEL_HAND_TIP_LEFT].cam;
+    double v[3] = { tip[0] - r->ray_origin_cam[0], tip[1] - r->ray_origin_cam[1], tip[2] - r->ray_origin_cam[2] };
+    return dot3(v, r->ray_dir_cam) <= p->tip_short_max_m;
+}
+
+/* The arm's end along the axis is binned this finely, over at most
+ * TRIM_BINS bins (16 cm: tip_trim_max_m and the arm before it), in a tube
+ * of TRIM_TUBE_M about the axis: a finger's radius (1 cm) and the axis's
+ * offset at its end (docs/perception.md: 4 mm p90) with room to spare,
+ * narrow enough that an object beside the finger stays out. */
+#define TRIM_BIN_M  0.005
+#define TRIM_BINS   32
+#define TRIM_TUBE_M 0.03
+/* Labels tallied for the last centimetre of the arm: a few segments meet
+ * there at most. */
+#define TRIM_LABELS 8
+
+/* An object the finger touches or nearly touches continues the arm's
+ * points along the axis when it is no wider than the finger (the taper
+ * rule cannot see it): the arm_depth origin then lies inside it, up to
+ * about 5 cm, and the object lies behind the ray's start. FH still parts
+ * the two (colour, and the depth gap at the fingertip). So: the segment
+ * holding most of the tube's pixels in the arm's last centimetre, when it
+ * is an object (not segment 0, not support) and holds the end only, over
+ * at most tip_trim_max_m, with another segment (the arm) the majority
+ * before it, is cut off the arm: the origin moves back to that
+ * segment's first point. Uses t->queue. Returns how far it moved (m), 0
+ * when it did not. */
+static double trim_arm_end(target_finder *t, const frame *f, const int32_t *labels, const uint8_t *support,
+                           long total, const target_params *p, target_result *r)
+{
+    if (p->tip_trim_max_m <= 0 || r->ray_kind != TARGET_RAY_ARM_DEPTH) return 0;
+    const double *o = r->ray_origin_cam, *d = r->ray_dir_cam;
+    const double window = TRIM_BINS * TRIM_BIN_M, tube2 = TRIM_TUBE_M * TRIM_TUBE_M;
+    const size_t n = (size_t)t->w * t->h;
+    long m = 0;
+    int32_t lab[TRIM_LABELS];
+    long cnt[TRIM_LABELS];
+    int nl = 0;
+    for (size_t i = 0; i < n; i++) {
+        const float z = f->depth_mm[i];
+        if (z <= 0) continue;
+        double q[3];
+        frame_backproject(f, (double)(i % t->w), (double)(i / t->w), z, q);
+        double v[3] = { q[0] - o[0], q[1] - o[1], q[2] - o[2] };
+        double lam = dot3(v, d);
+        if (lam > 0 || lam < -window || dot3(v, v) - lam * lam > tube2) continue;
+        if (labels[i] <= 0 || (size_t)labels[i] > n || (support && support[i])) continue;   /* no segment */
+        t->queue[m++] = (int32_t)i;
+        if (lam < -2 * TRIM_BIN_M) continue;
+        int k = 0;
+        while (k < nl && lab[k] != labels[i]) k++;
+        if (k == nl) {
+            if (nl == TRIM_LABELS) continue;
+            lab[nl] = labels[i];
+            cnt[nl++] = 0;
+        }
+        cnt[k]++;
+    }
+    int best = -1;
+    for (int k = 0; k < nl; k++)
+        if (best < 0 || cnt[k] > cnt[best]) best = k;
+    if (best < 0) return 0;
+    const int32_t end = lab[best];
+    if (end <= 0 || (size_t)end > n || is_support(t, end, total, p)) return 0;
+    long n_end[TRIM_BINS] = { 0 }, n_other[TRIM_BINS] = { 0 };
+    double lam_min[TRIM_BINS];
+    for (int b = 0; b < TRIM_BINS; b++) lam_min[b] = 0;
+    for (long k = 0; k < m; k++) {
+        const size_t i = (size_t)t->queue[k];
+        double q[3];
+        frame_backproject(f, (double)(i % t->w), (double)(i / t->w), f->depth_mm[i], q);
+        double v[3] = { q[0] - o[0], q[1] - o[1], q[2] - o[2] };
+        double lam = dot3(v, d);
+        int b = (int)(-lam / TRIM_BIN_M);
+        if (b >= TRIM_BINS) b = TRIM_BINS - 1;
+        if (labels[i] == end) {
+            n_end[b]++;
+            if (lam < lam_min[b]) lam_min[b] = lam;
+        } else {
+            n_other[b]++;
+        }
+    }
+    /* The run of bins the end's segment holds, from the end back. */
+    int b = 0;
+    double start = 0;
+    while (b < TRIM_BINS && n_end[b] >= n_other[b]) {
+        if (n_end[b] > 0) start = lam_min[b];
+        b++;
+    }
+    if (b == TRIM_BINS || -start > p->tip_trim_max_m) return 0;   /* the arm itself, or too long */
+    for (int k = 0; k < 3; k++) r->ray_origin_cam[k] += start * d[k];
+    return -start;
+}
+
 int target_from_skeleton(target_finder *t, const frame *f, const int32_t *labels,
                          const uint8_t *support, const target_params *p, target_result *r,
                          char *err, size_t err_len)
@@ -764,11 +907,14 @@ int target_from_skeleton(target_finder *t, const frame *f, const int32_t *labels
     int rc = choose_ray(t, f, support, b, p, r, err, err_len);
     if (rc != PNC_OK)
         return rc;
+    const long total = count_segments(t, f, labels);
+    r->tip_trim_m = trim_arm_end(t, f, labels, support, total, p, r);
     const double ts = tan(p->select_cone_deg * M_PI / 180.0), tc = tan(p->miss_cone_deg * M_PI / 180.0);
     const ray_search s = {
         .t = t, .split = t->split, .seen = t->region, .queue = t->queue, .f = f, .labels = labels, .support = support, .b = b, .p = p,
         .o = r->ray_origin_cam, .d = r->ray_dir_cam,
-        .total = count_segments(t, f, labels),
+        .m = { .b = b, .p = p, .free_past = arm_end_measured(b, p, r), .o = r->ray_origin_cam, .d = r->ray_dir_cam },
+        .total = total,
         .rr2 = p->ray_radius_m * p->ray_radius_m,
         .tan2_select = ts * ts,
         .tan2_cone = p->miss_cone_deg > 0 ? tc * tc : -1,
@@ -784,7 +930,7 @@ int target_from_skeleton(target_finder *t, const frame *f, const int32_t *labels
             r->snap_deg = atan(sqrt(h.snap_a2)) * 180.0 / M_PI;
         }
         r->split_px = h.split_px;
-        if (h.split_px > 0) fill_result(t, f, t->split, support, labels[h.best_i], p, b, r);
+        if (h.split_px > 0) fill_result(t, f, t->split, support, labels[h.best_i], p, &s.m, r);
         else fill_result(t, f, labels, support, labels[h.best_i], p, NULL, r);
         return PNC_OK;
     }

@@ -51,6 +51,15 @@
  * connected filter may still grow, as without an object; not after a
  * leak), and which the growth added.
  *
+ * The object at the fingertip (ray = arm_depth): the ray's origin is the
+ * measured end of the arm's points, so a point more than tip_free_past_m
+ * past it is not in the pointing arm's capsules and hand spheres (only the
+ * rest of the body excludes it), when that end lies at most
+ * tip_short_max_m short of the HandTipLeft joint. A segment other than the
+ * arm's that holds the last tip_trim_max_m (at most) of the arm's points
+ * along the axis is an object no wider than the finger that the arm's fit
+ * ran into: the origin moves back to its start (tip_trim_m).
+ *
  * A ray or clicked pixel that meets a hole (no depth, or a speck of
  * segment 0) takes the object point nearest to it in angle within
  * miss_cone_deg; snapped and snap_deg say so.
@@ -125,6 +134,14 @@ typedef struct {
                                  its pixels off the body connected to the hit */
     int    body_split_min_px; /* that part is the target when it has at least this
                                  many pixels; 0 = never cut, reject (30) */
+    double tip_free_past_m;   /* ray = arm_depth: a point more than this past the measured
+                                 end of the pointing arm (the ray's origin) is not in that
+                                 arm's capsules and hand spheres; < 0 = off (0) */
+    double tip_short_max_m;   /* only when that end lies at most this short of the
+                                 HandTipLeft joint along the ray (0.03) */
+    double tip_trim_max_m;    /* ray = arm_depth: a segment other than the arm's holding
+                                 at most this much of the arm's end along the axis is an
+                                 object at the fingertip, cut off; 0 = off (0.06) */
     double miss_cone_deg;     /* when the ray's cylinder holds only background,
                                  the non-support point of smallest angle to the
                                  ray within this cone is the hit; 0 = off (8) */
@@ -179,6 +196,8 @@ typedef struct {
     int    snapped;            /* the ray or pixel met a hole: the hit is the nearest
                                   object pixel within miss_cone_deg of it */
     double snap_deg;           /* the angle from the asked-for ray to the hit */
+    double tip_trim_m;         /* > 0: an object at the fingertip continued the arm's points;
+                                  the ray's origin moved back this far, to its start */
     long   split_px;           /* > 0: the hit segment was joined to the person; the
                                   target is its part off the body, this many pixels */
 } target_result;

@@ -5,7 +5,8 @@
  * arm's depth points must be within a fraction of a degree of the true
  * one while the joints' line is off by degrees; the ray starts at the
  * fingertip; with no arm in the depth the joint ray is kept, with the
- * reason; an object under the finger is not taken for the arm; and the
+ * reason; an object under the finger is not taken for the arm, and one the
+ * finger nearly touches is the target; and the
  * select rule picks the object on the ray, not one grazing its cylinder. */
 #include <check.h>
 #include <math.h>
@@ -364,6 +365,8 @@ END_TEST
 
 #define OBJECT_R 0.07
 #define OBJECT_JOINT_ERRORS 0.5
+/* A ball a little wider than the finger (0.02). */
+#define TOUCH_R 0.025
 START_TEST(object_under_the_finger_is_not_the_arm)
 {
     /* A ball 1 cm beyond the fingertip, wider than the finger: without the
@@ -469,6 +472,69 @@ START_TEST(select_takes_the_ball_on_the_ray)
 }
 END_TEST
 
+/* A ball the finger nearly touches (5 mm past the fingertip) lies in the
+ * capsules of the hand's joints (9 cm) and the hand-tip sphere (7 cm),
+ * and, at 1.25 x the finger's width, under the taper rule's 1.5: the arm's
+ * points run on through it and the arm_depth origin lies 5.5 cm past the
+ * fingertip (measured), the ball behind the ray's start. The ball's own
+ * segment at the arm's end is cut off (tip_trim_max_m: the origin moves
+ * back 2.5 cm, measured) and, past the measured end of the arm, the
+ * pointing arm's model does not exclude (tip_free_past_m): the ball is the
+ * target, with no pixel of the arm. Without either, the ray finds only
+ * the wall. */
+START_TEST(ball_the_finger_nearly_touches_is_the_target)
+{
+    static scene sc;
+    build(&sc, NULL);
+    double c[3];
+    lin(c, sc.tip, sc.finger_r + 0.005 + TOUCH_R, sc.axis);
+    add_part(&sc, c, c, TOUCH_R, M_BALL1);
+    render(&sc);
+    pnc_params P;
+    params_default(&P);
+    target_result r;
+    pipeline *pl;
+    int rc = run_pipeline(&sc, &P, &r, &pl);
+    ck_assert_int_eq(rc, 0);
+    ck_assert_int_eq(r.ray_kind, TARGET_RAY_ARM_DEPTH);
+    ck_assert_double_gt(r.tip_trim_m, 0.01);
+    ck_assert_double_lt(r.tip_trim_m, P.target.tip_trim_max_m);
+    ck_assert_int_eq(sc.mat[r.hit_v * W + r.hit_u], M_BALL1);
+    ck_assert_int_gt(seg_pixels(&sc, pl, r.segment, M_BALL1), 0);
+    ck_assert_int_eq(seg_pixels(&sc, pl, r.segment, M_ARM), 0);
+    for (size_t k = 0; k < r.n_raw; k++) ck_assert_int_ne(sc.mat[r.p_raw[k].v * W + r.p_raw[k].u], M_ARM);
+    pipeline_destroy(pl);
+    /* Controls: the arm's end not cut; the whole body model everywhere. */
+    P.target.tip_trim_max_m = 0;
+    rc = run_pipeline(&sc, &P, &r, &pl);
+    ck_assert_double_eq(r.tip_trim_m, 0);
+    ck_assert(rc != 0 || sc.mat[r.hit_v * W + r.hit_u] != M_BALL1);
+    pipeline_destroy(pl);
+    params_default(&P);
+    P.target.tip_free_past_m = -1;
+    rc = run_pipeline(&sc, &P, &r, &pl);
+    ck_assert(rc != 0 || sc.mat[r.hit_v * W + r.hit_u] != M_BALL1);
+    pipeline_destroy(pl);
+    /* And the arm's measured end more than tip_short_max_m short of the
+     * HandTipLeft joint (an arm cut short: the hand beyond stays the
+     * person's): the joint moved along the axis, the fit and the cut are
+     * as before, the model is whole. */
+    params_default(&P);
+    lin(sc.f->skel.bodies[0].joints[SKEL_HAND_TIP_LEFT].cam, sc.tip, P.target.tip_short_max_m + 0.05, sc.axis);
+    rc = run_pipeline(&sc, &P, &r, &pl);
+    ck_assert_int_eq(r.ray_kind, TARGET_RAY_ARM_DEPTH);
+    ck_assert_double_gt(r.tip_trim_m, 0.01);
+    ck_assert(rc != 0 || sc.mat[r.hit_v * W + r.hit_u] != M_BALL1);
+    pipeline_destroy(pl);
+    P.target.tip_short_max_m = 1;   /* control: the same frame with the guard off */
+    rc = run_pipeline(&sc, &P, &r, &pl);
+    ck_assert_int_eq(rc, 0);
+    ck_assert_int_eq(sc.mat[r.hit_v * W + r.hit_u], M_BALL1);
+    pipeline_destroy(pl);
+    frame_destroy(sc.f);
+}
+END_TEST
+
 START_TEST(arm_never_selected_pointing_anywhere)
 {
     /* The arm_depth ray's origin sits at the fingertip; pointing past
@@ -516,6 +582,7 @@ int main(void)
     tcase_add_test(tc, object_under_the_finger_is_not_the_arm);
     tcase_add_test(tc, select_takes_the_ball_on_the_ray);
     tcase_add_test(tc, arm_never_selected_pointing_anywhere);
+    tcase_add_test(tc, ball_the_finger_nearly_touches_is_the_target);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
