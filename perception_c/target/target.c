@@ -825,15 +825,32 @@ static double trim_arm_end(target_finder *t, const frame *f, const int32_t *labe
     const double *o = r->ray_origin_cam, *d = r->ray_dir_cam;
     const double window = TRIM_BINS * TRIM_BIN_M, tube2 = TRIM_TUBE_M * TRIM_TUBE_M;
     const size_t n = (size_t)t->w * t->h;
+    /* The tube's pixels lie in the box of the window's two ends, projected,
+     * widened by the tube's radius at the nearer end. */
+    int x0 = 0, y0 = 0, x1 = t->w - 1, y1 = t->h - 1;
+    double e0[3], uv0[2], uv1[2];
+    for (int k = 0; k < 3; k++) e0[k] = o[k] - window * d[k];
+    const double z_near = fmin(o[2], e0[2]) - TRIM_TUBE_M;
+    if (z_near > 0) {
+        frame_project(f, o, uv0);
+        frame_project(f, e0, uv1);
+        const double rad = fmax(f->cam.fx, f->cam.fy) * TRIM_TUBE_M / z_near + 1;
+        x0 = (int)fmax(x0, floor(fmin(uv0[0], uv1[0]) - rad));
+        x1 = (int)fmin(x1, ceil(fmax(uv0[0], uv1[0]) + rad));
+        y0 = (int)fmax(y0, floor(fmin(uv0[1], uv1[1]) - rad));
+        y1 = (int)fmin(y1, ceil(fmax(uv0[1], uv1[1]) + rad));
+    }
     long m = 0;
     int32_t lab[TRIM_LABELS];
     long cnt[TRIM_LABELS];
     int nl = 0;
-    for (size_t i = 0; i < n; i++) {
+    for (int y = y0; y <= y1; y++)
+    for (int x = x0; x <= x1; x++) {
+        const size_t i = (size_t)y * t->w + x;
         const float z = f->depth_mm[i];
         if (z <= 0) continue;
         double q[3];
-        frame_backproject(f, (double)(i % t->w), (double)(i / t->w), z, q);
+        frame_backproject(f, x, y, z, q);
         double v[3] = { q[0] - o[0], q[1] - o[1], q[2] - o[2] };
         double lam = dot3(v, d);
         if (lam > 0 || lam < -window || dot3(v, v) - lam * lam > tube2) continue;
