@@ -78,6 +78,11 @@ int grasp_params_check(const grasp_params *p, char *err, size_t err_len)
     CHECK(s->fit.outlier_k >= 0.0, "[grasp] seal_fit_outlier_k: must be >= 0");
     CHECK(s->fit.refine_max_deg >= 0.0 && s->fit.refine_max_deg <= 90.0,
           "[grasp] seal_fit_refine_max_deg: must be in [0, 90]");
+    CHECK(s->fit.tube_radius_max_m >= 0.0 && s->fit.tube_radius_max_m <= 0.1,
+          "[grasp] seal_fit_tube_radius_max_m: must be in [0, 0.1]");
+    CHECK(s->fit.tube_half_len_m >= 0.0 && s->fit.tube_half_len_m <= 0.1,
+          "[grasp] seal_fit_tube_half_len_m: must be in [0, 0.1]");
+    CHECK(s->fit.tube_ratio_max >= 0.0 && s->fit.tube_ratio_max <= 1.0, "[grasp] seal_fit_tube_ratio_max: must be in [0, 1]");
     CHECK(s->seal.axis_agree_deg >= 0.0 && s->seal.axis_agree_deg <= 90.0, "[grasp] seal_axis_agree_deg: must be in [0, 90]");
     CHECK(s->select.prefer_m >= 0.0 && s->select.prefer_m <= 0.1, "[grasp] seal_prefer_m: must be in [0, 0.1]");
     CHECK(s->select.prefer_max >= 1, "[grasp] seal_prefer_max: must be >= 1");
@@ -375,6 +380,9 @@ static seal_params seal_params_at(const grasp_suction_params *sp, const float q[
         .refine_max_deg = (float)sp->fit.refine_max_deg,
         .agree_max_deg = (float)sp->seal.axis_agree_deg,
         .rms_of_quadric = sp->seal.rms_quadric,
+        .tube_radius_max_m = (float)sp->fit.tube_radius_max_m,
+        .tube_ratio_max = (float)sp->fit.tube_ratio_max,
+        .tube_half_len_m = (float)sp->fit.tube_half_len_m,
     };
 }
 

@@ -121,6 +121,12 @@ typedef struct {
     int   iters;               /* refits of the quadric in the frame of the last axis */
     double outlier_k;           /* a refit keeps points within this x the height tolerance */
     double refine_max_deg;      /* the wide disc may move the cup disc's axis this much */
+    double tube_radius_max_m;   /* a tube: the wide disc curves across with at most this
+                                   radius ... */
+    double tube_ratio_max;      /* ... and along by at most this share of that; there the
+                                   axis takes its tilt along the tube ... */
+    double tube_half_len_m;     /* ... from a strip of +-this along it, the cup disc's
+                                   width across (0: off) */
 } grasp_seal_fit_params;
 
 /* Seams: the ring must not cross a thin dark line in colour (needs
@@ -219,7 +225,8 @@ static inline void grasp_params_default(grasp_params *p)
         .ring = { .inner = 0.7, .outer = 1.3, .sectors = 8, .sector_on_frac = 0.8,
                   .min_expected = 3.0, .min_coverage = 0.75 },
         .fit = { .axis_from_plane = 1, .disc = 1, .outer = 2.0, .iters = 2, .outlier_k = 1.0,
-                 .refine_max_deg = 5.0 },
+                 .refine_max_deg = 5.0, .tube_radius_max_m = 0.025, .tube_ratio_max = 0.12,
+                 .tube_half_len_m = 0.035 },
         .seam = { .check = 1, .rel_margin = 0.06, .abs_margin = 6.0, .max_width_px = 1,
                   .min_len_px = 3, .gap_px = 1, .band_m = 0.003 },
         .angle = { .check = 1, .max_tilt_deg = 95.0 },

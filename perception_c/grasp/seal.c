@@ -94,11 +94,86 @@ static int fit_quadric(const float (*pts)[3], const int *idx, int n, const float
 #define SEAL_AXIS_MAX_TILT 0.18   /* rad, ~10 deg: beyond, the fit is noise */
 #define LIP_SAMPLES 32       /* round the lip circle */
 #define FACE_SAMPLES 8       /* round the half-radius circle of the face */
-static float lip_spread(const float (*pts)[3], int *idx, int n, const float p[3], const double e1_in[3],
-                        const double e2_in[3], const double v_in[3], double R, int iters, double r_small,
-                        double outlier_m, double cos_refine, double axis_out[3],
-                        float *gap_out, double coef_out[6], double frame_out[9])
+/* A tube in the wide disc's quadric xw (frame w1, w2; u, w scaled by
+ * 1/R): its Hessian curves convexly (h falls, h being outward) across
+ * with a radius R^2 / (2 |lambda|) up to rmax_m and along by at most
+ * ratio of that (a mouse's top, (b/a)^2 >= 0.17 by eval_gen.c's ranges,
+ * is no tube at 0.12). Then 1 and, in flat_out, the unit direction along
+ * the tube. */
+static int tube_along(const double xw[6], const double w1[3], const double w2[3], double R, double rmax_m,
+                      double ratio, double flat_out[3])
 {
+    double a = xw[0], b = 0.5 * xw[1], c = xw[2];
+    double m = 0.5 * (a + c), dd = sqrt(0.25 * (a - c) * (a - c) + b * b);
+    double l_curved = m - dd, l_flat = m + dd;
+    if (!(l_curved < 0.0) || fabs(l_flat) > ratio * fabs(l_curved) || R * R / (2.0 * fabs(l_curved)) > rmax_m)
+        return 0;
+    /* The eigenvector of l_flat: (b, l_flat - a) or (l_flat - c, b). */
+    double f1 = b, f2 = l_flat - a;
+    if (f1 * f1 + f2 * f2 < 1e-24) {
+        f1 = l_flat - c;
+        f2 = b;
+    }
+    double fl = sqrt(f1 * f1 + f2 * f2);
+    if (fl < 1e-12) {
+        f1 = 1.0;
+        f2 = 0.0;
+        fl = 1.0;
+    }
+    for (int k = 0; k < 3; k++)
+        flat_out[k] = (f1 * w1[k] + f2 * w2[k]) / fl;
+    return 1;
+}
+
+/* The tilt along a tube (unit flat, in the plane normal to v) from the
+ * points of the strip |along| <= half_len, |across| <= half_width round p
+ * (the voxel index's, into idx[0..cap)), kept within outlier_m of the
+ * wide quadric xw (frame e1, e2, v, scaled by 1/R) extended: a quadric
+ * fitted in the strip's frame. Returns the slope dh/d(along) at p, or
+ * NAN when the strip holds too few points or the fit is singular. Along
+ * a tube the surface is smooth over many centimetres, so the strip sees
+ * 3-4 times the length of the wide disc; across it stays on the cup's
+ * width, where the silhouettes' biased depth does not reach. */
+static double tube_slope_along(const voxel_index *vi, const float (*pts)[3], int *idx, int cap, const float p[3],
+                               const double e1[3], const double e2[3], const double v[3], const double xw[6],
+                               double R, const double flat[3], double half_len, double half_width,
+                               double outlier_m)
+{
+    double across[3] = { v[1] * flat[2] - v[2] * flat[1], v[2] * flat[0] - v[0] * flat[2],
+                         v[0] * flat[1] - v[1] * flat[0] };
+    float rq = (float)(sqrt(half_len * half_len + half_width * half_width) + half_width);
+    int cnt = voxel_index_radius(vi, p, rq, idx, cap);
+    if (cnt > cap)
+        cnt = cap;
+    int m = 0;
+    for (int t = 0; t < cnt; t++) {
+        const float *q = pts[idx[t]];
+        double d[3] = { q[0] - p[0], q[1] - p[1], q[2] - p[2] };
+        double a = d[0] * flat[0] + d[1] * flat[1] + d[2] * flat[2];
+        double c = d[0] * across[0] + d[1] * across[1] + d[2] * across[2];
+        if (fabs(a) > half_len || fabs(c) > half_width)
+            continue;
+        double u = (d[0] * e1[0] + d[1] * e1[1] + d[2] * e1[2]) / R;
+        double w = (d[0] * e2[0] + d[1] * e2[1] + d[2] * e2[2]) / R;
+        double h = d[0] * v[0] + d[1] * v[1] + d[2] * v[2] -
+                   (xw[0] * u * u + xw[1] * u * w + xw[2] * w * w + xw[3] * u + xw[4] * w + xw[5]);
+        if (outlier_m > 0.0 && fabs(h) > outlier_m)
+            continue;
+        idx[m++] = idx[t];
+    }
+    double x[6];
+    if (m < 24 || fit_quadric(pts, idx, m, p, flat, across, v, R, x) != 0)
+        return NAN;
+    return x[3] / R;
+}
+
+static float lip_spread(const voxel_index *vi, const float (*pts)[3], int *idx, int n, int cap, const float p[3],
+                        const double e1_in[3], const double e2_in[3], const double v_in[3], double R, int iters,
+                        double r_small, double outlier_m, double cos_refine, double tube_rmax_m,
+                        double tube_ratio, double tube_half_len_m, double axis_out[3], float *gap_out,
+                        double coef_out[6], double frame_out[9], int *tube_out)
+{
+    *tube_out = 0;
     memcpy(axis_out, v_in, 3 * sizeof *axis_out);
     *gap_out = NAN;
     double e1[3], e2[3], v[3], x[6];
@@ -180,6 +255,36 @@ static float lip_spread(const float (*pts)[3], int *idx, int n, const float p[3]
      * disc (radius r_small) in that axis's frame: a quadric fitted wider
      * than the lip bends to the steep sides of a tube and mispredicts
      * the sag under the lip. */
+    /* The wide disc's last quadric and frame: is it a tube, and which way
+     * does it run. */
+    double xw[6], w1[3], w2[3];
+    memcpy(xw, x, sizeof xw);
+    memcpy(w1, e1, sizeof w1);
+    memcpy(w2, e2, sizeof w2);
+    double flat[3];
+    int tube = r_small > 0.0 && tube_rmax_m > 0.0 && tube_along(xw, w1, w2, R, tube_rmax_m, tube_ratio, flat);
+    /* On a tube, the tilt along it from the long strip: the axis keeps
+     * the wide disc's tilt across and takes the strip's along (the
+     * gradient (gx, gy) of the last fit, in its frame, corrected along
+     * flat). idx[n..cap) is free for the strip's points. */
+    if (tube && tube_half_len_m > r_small && cap - n >= 64) {
+        double sl = tube_slope_along(vi, pts, idx + n, cap - n, p, e1, e2, v, xw, R, flat, tube_half_len_m,
+                                     r_small, outlier_m);
+        if (isfinite(sl)) {
+            double f1 = flat[0] * e1[0] + flat[1] * e1[1] + flat[2] * e1[2];
+            double f2 = flat[0] * e2[0] + flat[1] * e2[1] + flat[2] * e2[2];
+            double old_sl = gx * f1 + gy * f2;
+            double ngx = gx + (sl - old_sl) * f1, ngy = gy + (sl - old_sl) * f2;
+            double nl = sqrt(1.0 + ngx * ngx + ngy * ngy), ax[3];
+            for (int a = 0; a < 3; a++)
+                ax[a] = (-ngx * e1[a] - ngy * e2[a] + v[a]) / nl;
+            /* Within the same cap of the ring plane's normal as the fits. */
+            if (ax[0] * v_in[0] + ax[1] * v_in[1] + ax[2] * v_in[2] >= cos(SEAL_AXIS_MAX_TILT)) {
+                memcpy(axis_out, ax, sizeof ax);
+                *tube_out = 1;
+            }
+        }
+    }
     if (r_small > 0.0) {
         /* The wide disc refines the small one's axis; it may not overrule
          * it (a wall or a neighbour's surface it reached). */
@@ -341,9 +446,10 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
     if (sp->spread_max_m > 0.0f && nr >= 12) {
         double ax[3];
         float gap;
-        r.spread_m = lip_spread(pts, scratch, nd, p, e1, e2, v, sp->radius_m, sp->fit_iters,
+        r.spread_m = lip_spread(vi, pts, scratch, nd, SEAL_POINTS_MAX, p, e1, e2, v, sp->radius_m, sp->fit_iters,
                                 rfit > rout ? rout : 0.0, sp->fit_outlier_k * sp->height_tol_m,
-                                cos(sp->refine_max_deg * M_PI / 180.0), ax, &gap, quad, qf);
+                                cos(sp->refine_max_deg * M_PI / 180.0), sp->tube_radius_max_m,
+                                sp->tube_ratio_max, sp->tube_half_len_m, ax, &gap, quad, qf, &r.tube);
         have_quad = isfinite(r.spread_m);
         quad_failed = !have_quad;
         r.gap_m = isfinite(gap) ? gap - sp->press_m : NAN;

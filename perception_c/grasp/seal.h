@@ -83,6 +83,15 @@ typedef struct {
                                SEAL_UNKNOWN; 0: no test */
     int   rms_of_quadric;   /* 1: rms_m (the roughness test) is the ring's residual
                                about the quadric when one is fitted, 0: about the plane */
+    /* A tube (zeros: off): where the wide disc's quadric curves convexly
+     * across with a radius up to tube_radius_max_m and along by at most
+     * tube_ratio_max of that, the axis's tilt along the tube comes from
+     * a quadric fitted to the strip of +-tube_half_len_m along it and
+     * +-fit_outer's cup disc (ring_outer R_g) across: a tube is smooth
+     * along over centimetres, and the strip stays off its silhouettes. */
+    float tube_radius_max_m;
+    float tube_ratio_max;
+    float tube_half_len_m;
 } seal_params;
 
 typedef enum { SEAL_OK = 0, SEAL_BAD = -1, SEAL_UNKNOWN = 1 } seal_verdict;
@@ -111,6 +120,8 @@ typedef struct {
     int   n_ring;           /* points on the ring */
     float spread_m;         /* predicted lip height spread at R_g (quadric fit), NAN if not fitted */
     float gap_m;            /* predicted largest gap under the pressed lip, NAN if not fitted */
+    int   tube;             /* 1: the axis took its tilt along a tube from the strip
+                               (tube_half_len_m) */
 } seal_report;
 
 /* The verdict for a cup at p with axis n (outward, unit). pts are the

@@ -506,7 +506,7 @@ START_TEST(test_seal_spread_sees_curvature)
     voxel_index *vi = voxel_index_create(SEAL_GRID * SEAL_GRID);
     const float up[3] = { 0, 0, 1 }, origin[3] = { 0, 0, 0 };
     seal_params sp = { 0.01f, 0.01f, 0.01f, 0.7f, 1.3f, 8, 0.8f, 3.0f, 0.75f, 0.0025f, 0.0f,
-                       0, 0.0f, 0, 0.0f, 0.0f, 0.0f, 0 };   /* the ring only, one fit */
+                       0, 0.0f, 0, 0.0f, 0.0f, 0.0f, 0, 0.0f, 0.0f, 0.0f };   /* the ring only, one fit */
     const float density = 1.0f / (0.001f * 0.001f);
     for (int kind = 0; kind < 3; kind++) {
         int n = height_field(p, kind, kind == 0 ? 0.018 : 0.030, 20.0 * M_PI / 180.0);

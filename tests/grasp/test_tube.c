@@ -121,7 +121,9 @@ static seal_params seal_from(const grasp_suction_params *sp, float dist_m)
                       (float)sp->seal.spread_max_m, (float)sp->seal.press_m,
                       sp->fit.disc, (float)sp->fit.outer, sp->fit.iters,
                       (float)sp->fit.outlier_k, (float)sp->fit.refine_max_deg,
-                      (float)sp->seal.axis_agree_deg, sp->seal.rms_quadric };
+                      (float)sp->seal.axis_agree_deg, sp->seal.rms_quadric,
+                      (float)sp->fit.tube_radius_max_m, (float)sp->fit.tube_ratio_max,
+                      (float)sp->fit.tube_half_len_m };
     return s;
 }
 
@@ -152,7 +154,7 @@ static int ridge_point(const synth_cloud *c, double x0, double r)
  * default parameters (*med_new) and with the ring-only single fit of
  * before (*med_old); the check starts 3 degrees off (what the mean
  * normals give). */
-static void ridge_axis_errors(int median, double *med_new, double *med_old, double *worst_new)
+static void ridge_axis_errors(int median, int strip, double *med_new, double *med_old, double *worst_new)
 {
     const double x0 = 0.70, r = 0.016, len = 0.15, sigma = 0.0013;
     rigid3 T;
@@ -165,6 +167,8 @@ static void ridge_axis_errors(int median, double *med_new, double *med_old, doub
     ck_assert_ptr_nonnull(scratch);
     grasp_params gp;
     grasp_params_default(&gp);
+    if (!strip)
+        gp.suction.fit.tube_half_len_m = 0.0;   /* the tilt along the tube from the wide disc */
     grasp_suction_params old = gp.suction;
     old.fit.disc = 0;
     old.fit.outer = 0.0;
@@ -216,13 +220,28 @@ static void ridge_axis_errors(int median, double *med_new, double *med_old, doub
 START_TEST(test_tube_axis_white_noise)
 {
     /* A 16 mm tube 0.70 m out (1.2 m from the camera), 1.3 mm of white
-     * depth noise, no median. Measured: median 1.30 degrees against 1.81
-     * for the ring-only fit, worst 2.6. */
+     * depth noise, no median. Measured: median 0.88 degrees against 1.81
+     * for the ring-only fit, worst 2.2 (1.30 and 2.3 before the strip
+     * along the tube, test_tube_axis_strip_along). */
     double med_new, med_old, worst;
-    ridge_axis_errors(0, &med_new, &med_old, &worst);
+    ridge_axis_errors(0, 1, &med_new, &med_old, &worst);
     ck_assert_msg(med_new <= 1.5, "median axis error %.2f deg (ring only %.2f)", med_new, med_old);
     ck_assert_msg(med_new <= 0.85 * med_old, "median axis error %.2f deg, ring only %.2f", med_new, med_old);
     ck_assert_msg(worst < 3.0, "worst axis error %.2f deg", worst);
+}
+END_TEST
+
+START_TEST(test_tube_axis_strip_along)
+{
+    /* The same white noise, with and without the strip along the tube
+     * (seal_fit_tube_half_len_m): the tilt along a tube from +-35 mm of
+     * it instead of the wide disc's +-20 mm. Measured: median 0.88
+     * degrees against 1.30 without the strip. */
+    double med_strip, med_disc, med_old, worst;
+    ridge_axis_errors(0, 1, &med_strip, &med_old, &worst);
+    ridge_axis_errors(0, 0, &med_disc, &med_old, &worst);
+    ck_assert_msg(med_strip <= 0.8 * med_disc, "median axis error %.2f deg with the strip, %.2f without",
+                  med_strip, med_disc);
 }
 END_TEST
 
@@ -233,10 +252,11 @@ START_TEST(test_tube_axis_median_silhouette)
      * mm beyond: the far side of the lip ring is out of view, and the
      * last row before the silhouette, whose window is one-sided, lies 1.3
      * mm off the surface even without noise. That row tilts every fit
-     * that reaches it: measured median 4.4 degrees against 6.0 for the
-     * ring only (the remaining bias, docs/parameters.md seal_fit_outer). */
+     * that reaches it: measured median 4.3 degrees against 6.0 for the
+     * ring only (the remaining bias, docs/parameters.md seal_fit_outer;
+     * the strip along the tube leaves it: 4.4 without). */
     double med_new, med_old, worst;
-    ridge_axis_errors(1, &med_new, &med_old, &worst);
+    ridge_axis_errors(1, 1, &med_new, &med_old, &worst);
     ck_assert_msg(med_new <= 0.8 * med_old, "median axis error %.2f deg, ring only %.2f", med_new, med_old);
     ck_assert_msg(med_new <= 5.0, "median axis error %.2f deg (ring only %.2f)", med_new, med_old);
 }
@@ -287,8 +307,9 @@ START_TEST(test_tube_grasp_on_ridge)
         if (err > worst_err) worst_err = err;
         verified += res.seal == GRASP_SEAL_VERIFIED;
     }
-    /* Measured: at most 5.6 mm from the ridge, axis at most 3.8 degrees
-     * off (the median's silhouette bias, test_tube_axis_median_silhouette). */
+    /* Measured: at most 5.6 mm from the ridge, axis at most 3.7 degrees
+     * off (the median's silhouette bias, test_tube_axis_median_silhouette;
+     * 3.8 without the strip along the tube). */
     ck_assert_msg(worst_off <= 0.007, "contact %.1f mm from the ridge", worst_off * 1e3);
     ck_assert_msg(worst_err <= 4.5, "axis %.2f deg from the true normal", worst_err);
     ck_assert_int_ge(verified, RUNS / 2);
@@ -361,6 +382,7 @@ static Suite *suite(void)
     TCase *tc = tcase_create("tube");
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_tube_axis_white_noise);
+    tcase_add_test(tc, test_tube_axis_strip_along);
     tcase_add_test(tc, test_tube_axis_median_silhouette);
     tcase_add_test(tc, test_tube_grasp_on_ridge);
     tcase_add_test(tc, test_tube_ring_out_of_view_not_verified);
