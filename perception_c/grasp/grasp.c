@@ -28,7 +28,8 @@ struct grasp_ctx {
     cloud_filter  *cf;
     voxel_index   *vi;        /* the final cloud */
     voxel_index   *obst;      /* obstacles, robot frame */
-    int           *keep1, *keep2, *keep3, *src;
+    int           *keep1, *keep2, *keep3, *src;   /* keep3: free after the filters, the
+                                                     tube scan's points (prefer_tube_flank) */
     float        (*a)[3], (*b)[3], (*cloud)[3];
     float        (*nraw)[3], (*nrm)[3];
     float        (*obst_pts)[3];
@@ -87,6 +88,9 @@ int grasp_params_check(const grasp_params *p, char *err, size_t err_len)
     CHECK(s->select.prefer_m >= 0.0 && s->select.prefer_m <= 0.1, "[grasp] seal_prefer_m: must be in [0, 0.1]");
     CHECK(s->select.prefer_max >= 1, "[grasp] seal_prefer_max: must be >= 1");
     CHECK(s->select.prefer_gain_m >= 0.0 && s->select.prefer_gain_m < 0.05, "[grasp] seal_prefer_gain_m: must be in [0, 0.05)");
+    CHECK(s->select.tube_window_m >= 0.0 && s->select.tube_window_m <= 0.1, "[grasp] seal_tube_window_m: must be in [0, 0.1]");
+    CHECK(s->select.tube_along_m >= 0.0 && s->select.tube_along_m <= 0.1, "[grasp] seal_tube_along_m: must be in [0, 0.1]");
+    CHECK(s->select.tube_gain_m >= 0.0 && s->select.tube_gain_m < 0.01, "[grasp] seal_tube_gain_m: must be in [0, 0.01)");
     CHECK(s->seam.check == 0 || s->seam.check == 1, "[grasp] seam_check: must be 0 or 1");
     CHECK(s->seam.rel_margin >= 0.0 && s->seam.rel_margin <= 1.0, "[grasp] seam_rel_margin: must be in [0, 1]");
     CHECK(s->seam.abs_margin >= 0.0 && s->seam.abs_margin <= 255.0, "[grasp] seam_abs_margin: must be in [0, 255]");
@@ -430,7 +434,7 @@ static int check_seal(select_env *e, int i, float axis[3], int pass, int quiet, 
     grasp_result *r = e->r;
     const float *q = e->cloud[i];
     memset(rep, 0, sizeof *rep);
-    rep->spread_m = rep->gap_m = NAN;
+    rep->spread_m = rep->gap_m = rep->tube_rise_m = NAN;
     *verified = GRASP_SEAL_UNCHECKED;
     if (!sp->seal.check && !sp->fit.axis_from_plane)
         return 0;
@@ -553,6 +557,8 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
     r->seal = sp->seal.check ? verified : GRASP_SEAL_UNCHECKED;
     r->seal_spread_m = rep.spread_m;
     r->seal_gap_m = rep.gap_m;
+    r->seal_tube_rise_m = rep.tube_rise_m;
+    memcpy(r->seal_tube_dir, rep.tube_dir, sizeof r->seal_tube_dir);
     r->centre_dist_m = centre_dist;
     r->chosen = i;
     return 0;
@@ -629,6 +635,72 @@ static void prefer_flatter_spot(select_env *e, int j, int limit)
             seal_badness(r) < bb - (float)sel->prefer_gain_m) {
             best = *r;
             bb = seal_badness(r);
+        }
+    }
+    e->scan = 0;
+    *r = best;
+}
+
+/* The cosine of the angle between r's axis and the direction from its
+ * contact to the camera. */
+static float view_cos(const select_env *e, const grasp_result *r)
+{
+    float d[3] = { e->view[0] - r->contact_m[0], e->view[1] - r->contact_m[1], e->view[2] - r->contact_m[2] };
+    float l = sqrtf(dot3(d, d));
+    return l > 0.0f ? dot3(d, r->normal) / l : 1.0f;
+}
+
+/* After the spot chosen (r), when it is on a tube (seal.h): the spots
+ * round the tube from it (within tube_window_m, at most tube_along_m
+ * along it) that pass the same pass's checks compete on the tube's rise
+ * along it at R_g, the lowest winning. The lip's spread on a tube is its
+ * sag across plus that rise (a convex along, a negative rise, takes from
+ * it); the sag is the same all round, the rise is not: on a bent tube's
+ * inner line it is the bend
+ * (0.4 mm on a banana's top), on its flanks less (measured with the
+ * exact axis: a 15-16.5 mm banana allows 0.6 deg of axis error at the
+ * top, 1.1 at 45 deg round, 1.5 at 60), and the strip measures it to a
+ * few hundredths of a mm where the cup disc's own fit cannot. Nothing
+ * is counted or recorded; the winner's whole result is kept. */
+static void prefer_tube_flank(select_env *e, int pass)
+{
+    const grasp_select_params *sel = &e->p->suction.select;
+    grasp_ctx *g = e->g;
+    grasp_result *r = e->r;
+    if (!(sel->tube_window_m > 0.0) || !isfinite(r->seal_tube_rise_m))
+        return;
+    grasp_result best = *r;
+    float bb = r->seal_tube_rise_m, dir[3];
+    memcpy(dir, r->seal_tube_dir, sizeof dir);
+    float p0[3];   /* the spot chosen so far (prefer_flatter_spot may have moved it from j) */
+    memcpy(p0, r->contact_m, sizeof p0);
+    int chosen = r->chosen;
+    /* Every point of the band, not only the candidates: on a thin tube the
+     * flatness score keeps a few points of the top (a 15 mm banana: 10). */
+    int m = voxel_index_radius(g->vi, p0, (float)sel->tube_window_m, g->keep3, g->cap), nb = 0;
+    if (m > g->cap)
+        m = g->cap;
+    for (int t = 0; t < m; t++) {
+        const float *qk = e->cloud[g->keep3[t]];
+        float dq[3] = { qk[0] - p0[0], qk[1] - p0[1], qk[2] - p0[2] };
+        if (g->keep3[t] != chosen && fabsf(dot3(dq, dir)) <= (float)sel->tube_along_m)
+            g->keep3[nb++] = g->keep3[t];
+    }
+    int stride = nb > sel->prefer_max ? (nb + sel->prefer_max - 1) / sel->prefer_max : 1;
+    float cos_view = view_cos(e, r);
+    e->scan = 1;
+    for (int t = 0; t < nb; t += stride) {
+        int i = g->keep3[t];
+        const float *qk = e->cloud[i];
+        float dc[3] = { qk[0] - r->centre_m[0], qk[1] - r->centre_m[1],
+                        sel->centre_horizontal ? 0.0f : qk[2] - r->centre_m[2] };
+        r->chosen = -1;
+        /* Only the side toward the camera: on the far flank the cloud
+         * grazes the tube and its axis is worse than the rise gains. */
+        if (try_candidate(e, i, sqrtf(dot3(dc, dc)), pass) == 0 && isfinite(r->seal_tube_rise_m) &&
+            r->seal_tube_rise_m < bb - (float)sel->tube_gain_m && view_cos(e, r) >= cos_view) {
+            best = *r;
+            bb = r->seal_tube_rise_m;
         }
     }
     e->scan = 0;
@@ -920,14 +992,17 @@ static void select_spot(grasp_ctx *g, const grasp_params *p, const rigid3 *T, co
          * slightly beyond the lip's (a banana: the world may still seal
          * it), then the rest in order. */
         int f = env.flattest;
-        if (pass == 2 && f >= 0 && try_candidate(&env, g->order[f].idx, g->order[f].key, pass) == 0)
+        if (pass == 2 && f >= 0 && try_candidate(&env, g->order[f].idx, g->order[f].key, pass) == 0) {
+            prefer_tube_flank(&env, pass);
             break;
+        }
         for (int j = 0; j < limit; j++) {
             env.cur = j;
             if (try_candidate(&env, g->order[j].idx, g->order[j].key, pass) != 0)
                 continue;
             if (pass == 0 && sp->seal.check && sp->select.prefer_m > 0.0)
                 prefer_flatter_spot(&env, j, limit);
+            prefer_tube_flank(&env, pass);
             break;
         }
     }

@@ -139,6 +139,8 @@ typedef struct {
     int   seal;                /* grasp_seal_state of the chosen spot */
     float seal_spread_m;       /* its predicted lip spread and gap (NAN: not fitted) */
     float seal_gap_m;
+    float seal_tube_rise_m;    /* on a tube, its rise along it at R_g (seal.h), NAN: no tube */
+    float seal_tube_dir[3];
     int   n_seal_why[SEAL_WHY_COUNT];  /* seal rejections by reason (pass 0) */
 
     int   n_tried;             /* candidates looked at, the chosen one included */

@@ -73,6 +73,10 @@ typedef struct {
                                    predicted spread and gap; 0: the first */
     int   prefer_max;          /* candidates looked at for that, at most */
     double prefer_gain_m;       /* a farther spot wins only when it predicts this much less */
+    double tube_window_m;       /* on a tube, the spots within this of the chosen one ... */
+    double tube_along_m;        /* ... and this along the tube compete on the tube's rise
+                                   along it (round the tube, not along it); 0: off */
+    double tube_gain_m;         /* a spot wins only with this much less rise */
 } grasp_select_params;
 
 /* The pose sent: where the approach starts and how far the search runs. */
@@ -217,7 +221,8 @@ static inline void grasp_params_default(grasp_params *p)
         .score = { .nbhd_factor = 1.5, .border_sigma_k = 0.5, .min_score = 0.9 },
         .select = { .k_best = 0, .centre = GRASP_CENTRE_BBOX, .tilt_cost_m_per_rad = 0.0,
                     .centre_horizontal = 1, .max_candidates = 20000,
-                    .prefer_m = 0.005, .prefer_max = 32, .prefer_gain_m = 0.0003 },
+                    .prefer_m = 0.005, .prefer_max = 32, .prefer_gain_m = 0.0003,
+                    .tube_window_m = 0.02, .tube_along_m = 0.004, .tube_gain_m = 0.00005 },
         .pose = { .approach_m = 0.05, .search_past_m = 0.02, .standoff_m = 0.015 },
         .seal = { .check = 1, .required = 0, .rms_max_m = 0.001, .height_tol_m = 0.003,
                   .noise_per_m2 = 0.0004, .spread_max_m = 0.0035, .press_m = 0.001,

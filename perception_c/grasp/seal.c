@@ -137,7 +137,7 @@ static int tube_along(const double xw[6], const double w1[3], const double w2[3]
 static double tube_slope_along(const voxel_index *vi, const float (*pts)[3], int *idx, int cap, const float p[3],
                                const double e1[3], const double e2[3], const double v[3], const double xw[6],
                                double R, const double flat[3], double half_len, double half_width,
-                               double outlier_m)
+                               double outlier_m, double *rise_out)
 {
     double across[3] = { v[1] * flat[2] - v[2] * flat[1], v[2] * flat[0] - v[0] * flat[2],
                          v[0] * flat[1] - v[1] * flat[0] };
@@ -164,6 +164,7 @@ static double tube_slope_along(const voxel_index *vi, const float (*pts)[3], int
     double x[6];
     if (m < 24 || fit_quadric(pts, idx, m, p, flat, across, v, R, x) != 0)
         return NAN;
+    *rise_out = x[0];
     return x[3] / R;
 }
 
@@ -171,9 +172,11 @@ static float lip_spread(const voxel_index *vi, const float (*pts)[3], int *idx, 
                         const double e1_in[3], const double e2_in[3], const double v_in[3], double R, int iters,
                         double r_small, double outlier_m, double cos_refine, double tube_rmax_m,
                         double tube_ratio, double tube_half_len_m, double axis_out[3], float *gap_out,
-                        double coef_out[6], double frame_out[9], int *tube_out)
+                        double coef_out[6], double frame_out[9], int *tube_out, float *rise_out,
+                        float dir_out[3])
 {
     *tube_out = 0;
+    *rise_out = NAN;
     memcpy(axis_out, v_in, 3 * sizeof *axis_out);
     *gap_out = NAN;
     double e1[3], e2[3], v[3], x[6];
@@ -268,8 +271,9 @@ static float lip_spread(const voxel_index *vi, const float (*pts)[3], int *idx, 
      * gradient (gx, gy) of the last fit, in its frame, corrected along
      * flat). idx[n..cap) is free for the strip's points. */
     if (tube && tube_half_len_m > r_small && cap - n >= 64) {
+        double rise = NAN;
         double sl = tube_slope_along(vi, pts, idx + n, cap - n, p, e1, e2, v, xw, R, flat, tube_half_len_m,
-                                     r_small, outlier_m);
+                                     r_small, outlier_m, &rise);
         if (isfinite(sl)) {
             double f1 = flat[0] * e1[0] + flat[1] * e1[1] + flat[2] * e1[2];
             double f2 = flat[0] * e2[0] + flat[1] * e2[1] + flat[2] * e2[2];
@@ -282,6 +286,9 @@ static float lip_spread(const voxel_index *vi, const float (*pts)[3], int *idx, 
             if (ax[0] * v_in[0] + ax[1] * v_in[1] + ax[2] * v_in[2] >= cos(SEAL_AXIS_MAX_TILT)) {
                 memcpy(axis_out, ax, sizeof ax);
                 *tube_out = 1;
+                *rise_out = (float)rise;
+                for (int a = 0; a < 3; a++)
+                    dir_out[a] = (float)flat[a];
             }
         }
     }
@@ -371,6 +378,7 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
     r.rms_m = NAN;
     r.spread_m = NAN;
     r.gap_m = NAN;
+    r.tube_rise_m = NAN;
     double rin = sp->ring_inner * sp->radius_m, rout = sp->ring_outer * sp->radius_m;
     int sectors = sp->sectors < 1 ? 1 : (sp->sectors > SEAL_SECTORS_MAX ? SEAL_SECTORS_MAX : sp->sectors);
     double expected = density_per_m2 * M_PI * (rout * rout - rin * rin) / sectors;
@@ -449,7 +457,8 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
         r.spread_m = lip_spread(vi, pts, scratch, nd, SEAL_POINTS_MAX, p, e1, e2, v, sp->radius_m, sp->fit_iters,
                                 rfit > rout ? rout : 0.0, sp->fit_outlier_k * sp->height_tol_m,
                                 cos(sp->refine_max_deg * M_PI / 180.0), sp->tube_radius_max_m,
-                                sp->tube_ratio_max, sp->tube_half_len_m, ax, &gap, quad, qf, &r.tube);
+                                sp->tube_ratio_max, sp->tube_half_len_m, ax, &gap, quad, qf, &r.tube,
+                                &r.tube_rise_m, r.tube_dir);
         have_quad = isfinite(r.spread_m);
         quad_failed = !have_quad;
         r.gap_m = isfinite(gap) ? gap - sp->press_m : NAN;

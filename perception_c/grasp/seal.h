@@ -121,7 +121,11 @@ typedef struct {
     float spread_m;         /* predicted lip height spread at R_g (quadric fit), NAN if not fitted */
     float gap_m;            /* predicted largest gap under the pressed lip, NAN if not fitted */
     int   tube;             /* 1: the axis took its tilt along a tube from the strip
-                               (tube_half_len_m) */
+                               (tube_half_len_m); then: */
+    float tube_rise_m;      /* the strip's height at R_g along the tube over the
+                               tangent plane (its curvature along: > 0 concave, the
+                               lip's along-tube rise), NAN when no tube */
+    float tube_dir[3];      /* the tube's direction (unit, robot frame) */
 } seal_report;
 
 /* The verdict for a cup at p with axis n (outward, unit). pts are the

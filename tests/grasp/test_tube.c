@@ -245,6 +245,73 @@ START_TEST(test_tube_axis_strip_along)
 }
 END_TEST
 
+/* A bent tube without noise or taper: the centre line an arc of radius
+ * Rb in the x-z plane, lowest at the origin (a banana's), its surface
+ * sampled every ~2 mm over +-0.4 rad of arc and all round (the seal
+ * check's cylinder of +-2 R_g about the normal never reaches the far
+ * side). */
+static void bent_tube_cloud(synth_cloud *c, double Rb, double r)
+{
+    c->n = 0;
+    double step = 0.002;
+    for (double a = -0.4; a <= 0.4; a += step / Rb)
+        for (double ph = -M_PI; ph < M_PI; ph += step / r) {
+            if (c->n >= c->cap)
+                return;
+            double in[3] = { -sin(a), 0.0, cos(a) };
+            c->p[c->n][0] = (float)(Rb * sin(a) + r * cos(ph) * in[0]);
+            c->p[c->n][1] = (float)(r * sin(ph));
+            c->p[c->n][2] = (float)(Rb - Rb * cos(a) + r * cos(ph) * in[2]);
+            c->n++;
+        }
+}
+
+START_TEST(test_tube_rise_round_bent_tube)
+{
+    /* What prefer_tube_flank compares: the strip's rise along the tube at
+     * R_g, R_g^2 / 2 x the normal curvature along it, which on a torus at
+     * phi from the inner line is cos(phi) / (Rb - r cos(phi)). Rb = 150
+     * mm, r = 15 mm: 0.370 mm on the inner line (the top), 0.175 mm at 60
+     * degrees round. Measured: 0.37 and 0.12 mm (at 60 degrees the
+     * strip's +-1.3 R_g across spans 10-110 degrees round, over which the
+     * curvature along falls; the order round the tube, which is what
+     * the choice uses, holds). */
+    const double Rb = 0.15, r = 0.015, Rg = 0.01;
+    synth_cloud c;
+    synth_init(&c, CAP);
+    bent_tube_cloud(&c, Rb, r);
+    voxel_index *vi = voxel_index_create(CAP);
+    int *scratch = malloc(SEAL_POINTS_MAX * sizeof *scratch);
+    ck_assert_ptr_nonnull(vi);
+    ck_assert_ptr_nonnull(scratch);
+    ck_assert_int_eq(voxel_index_build(vi, (const float (*)[3])c.p, c.n, 0.01f), 0);
+    grasp_params gp;
+    grasp_params_default(&gp);
+    seal_params sp = seal_from(&gp.suction, 0.0f);
+    float rise[2];
+    for (int k = 0; k < 2; k++) {
+        double ph = k == 0 ? 0.0 : 60.0 * M_PI / 180.0;
+        float n[3] = { 0.0f, (float)sin(ph), (float)cos(ph) };
+        float q[3] = { 0.0f, (float)(r * sin(ph)), (float)(r * cos(ph)) };
+        seal_report rep;
+        seal_check(&sp, vi, (const float (*)[3])c.p, NULL, q, n, 1.0f / (0.002f * 0.002f), scratch, &rep);
+        double want = 0.5 * Rg * Rg * cos(ph) / (Rb - r * cos(ph));
+        ck_assert_msg(rep.tube == 1, "phi %.0f deg: not seen as a tube", ph * 180.0 / M_PI);
+        rise[k] = rep.tube_rise_m;
+        if (k == 0)
+            ck_assert_msg(fabs(rep.tube_rise_m - want) <= 0.03e-3, "top: rise %.3f mm, want %.3f",
+                          rep.tube_rise_m * 1e3, want * 1e3);
+        ck_assert_msg(fabs(rep.tube_dir[0]) > 0.99f, "tube direction %.3f %.3f %.3f", rep.tube_dir[0],
+                      rep.tube_dir[1], rep.tube_dir[2]);
+    }
+    ck_assert_msg(rise[1] > 0.0f && rise[1] < rise[0] - 0.1e-3f, "rise %.3f mm at 60 deg, %.3f at the top",
+                  rise[1] * 1e3, rise[0] * 1e3);
+    free(scratch);
+    voxel_index_destroy(vi);
+    synth_free(&c);
+}
+END_TEST
+
 START_TEST(test_tube_axis_median_silhouette)
 {
     /* The same through the pipeline's 3x3 depth median. The camera sees
@@ -383,6 +450,7 @@ static Suite *suite(void)
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_tube_axis_white_noise);
     tcase_add_test(tc, test_tube_axis_strip_along);
+    tcase_add_test(tc, test_tube_rise_round_bent_tube);
     tcase_add_test(tc, test_tube_axis_median_silhouette);
     tcase_add_test(tc, test_tube_grasp_on_ridge);
     tcase_add_test(tc, test_tube_ring_out_of_view_not_verified);
