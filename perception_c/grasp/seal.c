@@ -515,9 +515,12 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
     r.coverage = (float)good / (float)sectors;
     r.bad_sectors = bad;
     seal_verdict verdict = r.coverage >= sp->min_coverage ? SEAL_OK : SEAL_UNKNOWN;
-    /* A ring whose curvature could not be measured (too few points under
-     * the lip once the axis moved) cannot be called sealed. */
-    if (quad_failed)
+    /* A ring whose curvature could not be measured cannot be called
+     * sealed: too few points under the lip once the axis moved, or too
+     * few on the ring (under 12) to fit the quadric at all, when the plane
+     * of those few gives the axis (on the evaluation's box and can tops
+     * such spots were verified with the axis 10-28 deg off). */
+    if (quad_failed || (sp->spread_max_m > 0.0f && !have_quad))
         verdict = SEAL_UNKNOWN;
     if (sp->agree_max_deg > 0.0f && have_quad &&
         r.plane_normal[0] * n[0] + r.plane_normal[1] * n[1] + r.plane_normal[2] * n[2] < cosf(sp->agree_max_deg * (float)M_PI / 180.0f))

@@ -548,6 +548,53 @@ START_TEST(test_seal_spread_sees_curvature)
 }
 END_TEST
 
+START_TEST(test_seal_sparse_ring_not_verified)
+{
+    /* A flat ring the cloud samples with 10 points (one or two in each of
+     * the 8 sectors) has too few to fit the quadric the spread test needs
+     * (12): its plane alone would verify it, with the axis of 10 points
+     * (on the evaluation's box and can tops 10-28 deg off). With the
+     * spread test on, such a ring cannot be called sealed; with 16 points
+     * the quadric is fitted and the flat ring is verified. */
+    static float p[32][3];
+    int *scratch = malloc(SEAL_POINTS_MAX * sizeof *scratch);
+    voxel_index *vi = voxel_index_create(32);
+    const float up[3] = { 0, 0, 1 }, origin[3] = { 0, 0, 0 };
+    seal_params sp = { 0.01f, 0.01f, 0.003f, 0.7f, 1.3f, 8, 0.8f, 3.0f, 0.75f, 0.0035f, 0.0f,
+                       0, 0.0f, 0, 0.0f, 0.0f, 0.0f, 0 };   /* the ring only, one fit */
+    const float density = 1.0f;   /* no sector expects a point: the coverage decides */
+    for (int m = 10; m <= 16; m += 6) {
+        for (int k = 0; k < m; k++) {
+            /* Two radii across the ring: on one circle the quadric's
+             * u^2 + w^2 and constant terms cannot be told apart. */
+            double th = 2.0 * M_PI * (k + 0.5) / m, rk = k % 2 ? 0.012 : 0.008;
+            p[k][0] = (float)(rk * cos(th));
+            p[k][1] = (float)(rk * sin(th));
+            p[k][2] = 0.0f;
+        }
+        ck_assert_int_eq(voxel_index_build(vi, (const float (*)[3])p, m, 0.01f), 0);
+        seal_report rep;
+        seal_verdict v = seal_check(&sp, vi, (const float (*)[3])p, NULL, origin, up, density, scratch, &rep);
+        ck_assert_int_eq(rep.n_ring, m);
+        ck_assert_float_eq(rep.coverage, 1.0f);
+        if (m < 12) {
+            ck_assert(isnan(rep.spread_m));
+            ck_assert_int_eq(v, SEAL_UNKNOWN);
+        } else {
+            ck_assert_float_le(rep.spread_m, 1e-6f);
+            ck_assert_int_eq(v, SEAL_OK);
+        }
+        /* Without the spread test the plane's verdict stands. */
+        seal_params off = sp;
+        off.spread_max_m = 0.0f;
+        ck_assert_int_eq(seal_check(&off, vi, (const float (*)[3])p, NULL, origin, up, density, scratch, &rep),
+                         SEAL_OK);
+    }
+    voxel_index_destroy(vi);
+    free(scratch);
+}
+END_TEST
+
 START_TEST(test_pose_straight_down)
 {
     /* The most common pick, where Equation 29 gives (0, 0, 0, 0) (E2). */
@@ -680,6 +727,7 @@ int main(void)
     tcase_add_test(tc, test_plane_normal_noise);
     tcase_add_test(tc, test_normals_vertical_face_e9);
     tcase_add_test(tc, test_seal_spread_sees_curvature);
+    tcase_add_test(tc, test_seal_sparse_ring_not_verified);
     tcase_add_test(tc, test_pose_straight_down);
     tcase_add_test(tc, test_pose_tool_z_into_surface);
     tcase_add_test(tc, test_approach_point);
