@@ -226,7 +226,7 @@ static inline void grasp_params_default(grasp_params *p)
         .pose = { .approach_m = 0.05, .search_past_m = 0.02, .standoff_m = 0.015 },
         .seal = { .check = 1, .required = 0, .rms_max_m = 0.001, .height_tol_m = 0.003,
                   .noise_per_m2 = 0.0004, .spread_max_m = 0.0035, .press_m = 0.001,
-                  .axis_agree_deg = 10.0, .rms_quadric = 1 },
+                  .axis_agree_deg = 6.0, .rms_quadric = 1 },
         .ring = { .inner = 0.7, .outer = 1.3, .sectors = 8, .sector_on_frac = 0.8,
                   .min_expected = 3.0, .min_coverage = 0.75 },
         .fit = { .axis_from_plane = 1, .disc = 1, .outer = 2.0, .iters = 2, .outlier_k = 1.0,
