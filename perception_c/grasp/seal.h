@@ -31,9 +31,10 @@
  * (rms_of_quadric): about a plane, a tube's sag looks rough.
  *
  * Where the cloud is too sparse to see the ring (a far object, a coarse
- * sensor), the answer is SEAL_UNKNOWN rather than a guess either way; the
- * caller decides (grasp.c takes such a spot only when no verified one
- * exists).
+ * sensor), or, with the spread test on, holds too few ring points (12)
+ * to fit the quadric, the answer is SEAL_UNKNOWN rather than a guess
+ * either way; the caller decides (grasp.c takes such a spot only when no
+ * verified one exists).
  */
 #ifndef PNC_SEAL_H
 #define PNC_SEAL_H
