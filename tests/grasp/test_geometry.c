@@ -505,8 +505,10 @@ START_TEST(test_seal_spread_sees_curvature)
     int *scratch = malloc(SEAL_POINTS_MAX * sizeof *scratch);
     voxel_index *vi = voxel_index_create(SEAL_GRID * SEAL_GRID);
     const float up[3] = { 0, 0, 1 }, origin[3] = { 0, 0, 0 };
-    seal_params sp = { 0.01f, 0.01f, 0.01f, 0.7f, 1.3f, 8, 0.8f, 3.0f, 0.75f, 0.0025f, 0.0f,
-                       0, 0.0f, 0, 0.0f, 0.0f, 0.0f, 0, 0.0f, 0.0f, 0.0f };   /* the ring only, one fit */
+    /* The ring only, one fit: the fields not named are 0 (off). */
+    seal_params sp = { .radius_m = 0.01f, .rms_max_m = 0.01f, .height_tol_m = 0.01f, .ring_inner = 0.7f,
+                       .ring_outer = 1.3f, .sectors = 8, .sector_on_frac = 0.8f, .min_expected = 3.0f,
+                       .min_coverage = 0.75f, .spread_max_m = 0.0025f };
     const float density = 1.0f / (0.001f * 0.001f);
     for (int kind = 0; kind < 3; kind++) {
         int n = height_field(p, kind, kind == 0 ? 0.018 : 0.030, 20.0 * M_PI / 180.0);
@@ -560,8 +562,10 @@ START_TEST(test_seal_sparse_ring_not_verified)
     int *scratch = malloc(SEAL_POINTS_MAX * sizeof *scratch);
     voxel_index *vi = voxel_index_create(32);
     const float up[3] = { 0, 0, 1 }, origin[3] = { 0, 0, 0 };
-    seal_params sp = { 0.01f, 0.01f, 0.003f, 0.7f, 1.3f, 8, 0.8f, 3.0f, 0.75f, 0.0035f, 0.0f,
-                       0, 0.0f, 0, 0.0f, 0.0f, 0.0f, 0 };   /* the ring only, one fit */
+    /* The ring only, one fit: the fields not named are 0 (off). */
+    seal_params sp = { .radius_m = 0.01f, .rms_max_m = 0.01f, .height_tol_m = 0.003f, .ring_inner = 0.7f,
+                       .ring_outer = 1.3f, .sectors = 8, .sector_on_frac = 0.8f, .min_expected = 3.0f,
+                       .min_coverage = 0.75f, .spread_max_m = 0.0035f };
     const float density = 1.0f;   /* no sector expects a point: the coverage decides */
     for (int m = 10; m <= 16; m += 6) {
         for (int k = 0; k < m; k++) {
