@@ -387,6 +387,8 @@ static seal_params seal_params_at(const grasp_suction_params *sp, const float q[
         .tube_radius_max_m = (float)sp->fit.tube_radius_max_m,
         .tube_ratio_max = (float)sp->fit.tube_ratio_max,
         .tube_half_len_m = (float)sp->fit.tube_half_len_m,
+        .noise_k = (float)sp->ring.noise_k,
+        .noise_tol_max_m = (float)sp->ring.noise_tol_max_m,
     };
 }
 

@@ -114,6 +114,10 @@ typedef struct {
     double sector_on_frac;      /* a sector's points on the plane, at least this share */
     double min_expected;        /* an empty sector where this many points were expected is an edge */
     double min_coverage;        /* share of sectors verified for a verified seal */
+    double noise_k;             /* the sector test's height tolerance is at least this x
+                                   the ring's robust noise (1.4826 x median |height|);
+                                   0 off */
+    double noise_tol_max_m;     /* ... up to this */
 } grasp_seal_ring_params;
 
 /* The quadric fitted under the cup, whose normal can become the axis. */
@@ -228,7 +232,8 @@ static inline void grasp_params_default(grasp_params *p)
                   .noise_per_m2 = 0.0004, .spread_max_m = 0.0035, .press_m = 0.001,
                   .axis_agree_deg = 6.0, .rms_quadric = 1 },
         .ring = { .inner = 0.7, .outer = 1.3, .sectors = 8, .sector_on_frac = 0.8,
-                  .min_expected = 3.0, .min_coverage = 0.75 },
+                  .min_expected = 3.0, .min_coverage = 0.75,
+                  .noise_k = 2.5, .noise_tol_max_m = 0.0045 },
         .fit = { .axis_from_plane = 1, .disc = 1, .outer = 2.0, .iters = 2, .outlier_k = 1.0,
                  .refine_max_deg = 5.0, .tube_radius_max_m = 0.025, .tube_ratio_max = 0.12,
                  .tube_half_len_m = 0.035 },

@@ -362,6 +362,32 @@ static int in_ring(const float q[3], const float p[3], const float n[3], double 
     return rho2 >= rin * rin && rho2 <= rout * rout && fabs(h) <= rout;
 }
 
+/* The median of a[0..n) (n >= 1) by selection; reorders a. */
+static double seal_median(float *a, int n)
+{
+    int lo = 0, hi = n - 1, k = n / 2;
+    while (lo < hi) {
+        float piv = a[(lo + hi) / 2];
+        int i = lo, j = hi;
+        while (i <= j) {
+            while (a[i] < piv) i++;
+            while (a[j] > piv) j--;
+            if (i <= j) {
+                float t = a[i]; a[i] = a[j]; a[j] = t;
+                i++;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            break;
+    }
+    return a[k];
+}
+
 const char *seal_why_name(int why)
 {
     static const char *names[SEAL_WHY_COUNT] = { "ok", "sparse", "edge", "rough", "curved", "gap", "seam" };
@@ -466,7 +492,12 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
             r.plane_normal[a] = (float)ax[a];
     }
     double qss = 0.0;
-    int qn = 0;
+    int qn = 0, nh = 0;
+    /* Each ring point's |height| off the seated surface and its sector:
+     * the sector test runs after the ring's own noise is known. On the
+     * stack, not allocated: SEAL_POINTS_MAX bounds nd. */
+    float hs[SEAL_POINTS_MAX], dev[SEAL_POINTS_MAX];
+    unsigned char sec[SEAL_POINTS_MAX];
     for (int t = 0; t < nd; t++) {
         const float *q = pts[scratch[t]];
         if (nd > nr && !in_ring(q, p, n, rin, rout))
@@ -491,9 +522,45 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
         int s = (int)((atan2(y, x) + M_PI) / (2.0 * M_PI) * sectors);
         if (s >= sectors) s = sectors - 1;
         if (s < 0) s = 0;
-        all[s]++;
-        if (fabs(h) <= sp->height_tol_m)
-            on[s]++;
+        hs[nh] = (float)h;
+        sec[nh++] = (unsigned char)s;
+    }
+    /* The height tolerance follows the ring's measured noise: on a dark
+     * or shiny top the sensor's depth noise is up to 6 x the range model's
+     * (sensor.c's material gain), and with 2-5 points a sector, 2 noisy
+     * ones made a flat face an "edge". The noise is measured within the
+     * sectors (each point about its sector's mean, 1.4826 x the median
+     * |deviation|, the mean's share of a sector of m points taken out by
+     * sqrt(m / (m - 1))): a step or an edge moves whole sectors off the
+     * plane, not the scatter inside them, so it does not widen the
+     * tolerance it is judged by; noise_tol_max_m caps it. */
+    double tol = sp->height_tol_m, sigma_ring = 0.0;
+    if (sp->noise_k > 0.0f && nh >= 12) {
+        double sum[SEAL_SECTORS_MAX] = { 0 };
+        int cnt_s[SEAL_SECTORS_MAX] = { 0 }, nv = 0;
+        for (int t = 0; t < nh; t++) {
+            sum[sec[t]] += hs[t];
+            cnt_s[sec[t]]++;
+        }
+        for (int t = 0; t < nh; t++) {
+            int m = cnt_s[sec[t]];
+            if (m >= 2)
+                dev[nv++] = (float)(fabs(hs[t] - sum[sec[t]] / m) * sqrt((double)m / (m - 1)));
+        }
+        if (nv >= 12) {
+            sigma_ring = 1.4826 * seal_median(dev, nv);
+            double t_noise = sp->noise_k * sigma_ring;
+            if (t_noise > sp->noise_tol_max_m)
+                t_noise = sp->noise_tol_max_m;
+            if (t_noise > tol)
+                tol = t_noise;
+        }
+    }
+    r.height_tol_m = (float)tol;
+    for (int t = 0; t < nh; t++) {
+        all[sec[t]]++;
+        if (fabs(hs[t]) <= tol)
+            on[sec[t]]++;
     }
     int good = 0, bad = 0;
     for (int s = 0; s < sectors; s++) {
@@ -525,10 +592,15 @@ seal_verdict seal_check(const seal_params *sp, const voxel_index *vi, const floa
     if (sp->agree_max_deg > 0.0f && have_quad &&
         r.plane_normal[0] * n[0] + r.plane_normal[1] * n[1] + r.plane_normal[2] * n[2] < cosf(sp->agree_max_deg * (float)M_PI / 180.0f))
         verdict = SEAL_UNKNOWN;
+    /* The roughness allowed takes the measured noise in as the range
+     * model's does (grasp.c): rms over the ring about the surface is
+     * noise and unevenness together, and only what the within-sector
+     * noise does not explain is unevenness. */
+    double rms_max = sqrt((double)sp->rms_max_m * sp->rms_max_m + sigma_ring * sigma_ring);
     r.why = verdict == SEAL_OK ? SEAL_WHY_NONE : SEAL_WHY_SPARSE;
     if (bad > 0)
         r.why = SEAL_WHY_EDGE;
-    else if (r.rms_m > sp->rms_max_m)
+    else if (r.rms_m > rms_max)
         r.why = SEAL_WHY_ROUGH;
     else if (seam && seam_ring_crosses(seam, p, r.plane_normal, sp->radius_m))
         r.why = SEAL_WHY_SEAM;     /* air leaks along the line */

@@ -93,6 +93,12 @@ typedef struct {
     float tube_radius_max_m;
     float tube_ratio_max;
     float tube_half_len_m;
+    /* The ring's own noise (zeros: off, the range model's height_tol_m only): */
+    float noise_k;          /* with 12+ ring points, the sector test's height
+                               tolerance is at least this x the ring's robust
+                               spread (1.4826 x median |height| off the seated
+                               surface): the ring's measured noise; 0: off */
+    float noise_tol_max_m;  /* the noise may widen the tolerance up to this */
 } seal_params;
 
 typedef enum { SEAL_OK = 0, SEAL_BAD = -1, SEAL_UNKNOWN = 1 } seal_verdict;
@@ -119,6 +125,7 @@ typedef struct {
     float plane_normal[3];  /* of the ring, oriented like the given axis; with
                                spread_max_m > 0 the quadric's normal at p */
     int   n_ring;           /* points on the ring */
+    float height_tol_m;     /* the sector test's tolerance used (noise_k) */
     float spread_m;         /* predicted lip height spread at R_g (quadric fit), NAN if not fitted */
     float gap_m;            /* predicted largest gap under the pressed lip, NAN if not fitted */
     int   tube;             /* 1: the axis took its tilt along a tube from the strip

@@ -227,6 +227,8 @@ static const key_def keys[] = {
     { "grasp", "seal_sector_on_frac", K_DOUBLE, GS(ring.sector_on_frac), 0, 1, NULL },
     { "grasp", "seal_min_expected", K_DOUBLE, GS(ring.min_expected), 0, 1000, NULL },
     { "grasp", "seal_min_coverage", K_DOUBLE, GS(ring.min_coverage), 0, 1, NULL },
+    { "grasp", "seal_ring_noise_k", K_DOUBLE, GS(ring.noise_k), 0, 100, NULL },
+    { "grasp", "seal_ring_noise_tol_max_m", K_DOUBLE, GS(ring.noise_tol_max_m), 0, 0.1, NULL },
     { "grasp", "seal_spread_max_m", K_DOUBLE, GS(seal.spread_max_m), 0, 0.099, NULL },
     { "grasp", "seal_press_m", K_DOUBLE, GS(seal.press_m), 0, 0.05, NULL },
     { "grasp", "seal_fit_disc", K_INT, GS(fit.disc), 0, 1, NULL },

@@ -599,6 +599,80 @@ START_TEST(test_seal_sparse_ring_not_verified)
 }
 END_TEST
 
+START_TEST(test_seal_tolerance_follows_ring_noise)
+{
+    /* A flat top the sensor sees with a dark material's noise: 5 points a
+     * sector, heights about 1.5 mm off the plane, and one sector holding
+     * two at +-4 mm, beyond the range model's 3 mm tolerance. With that
+     * tolerance alone the sector is an "edge" and the face refused; with
+     * the tolerance at 2.5 x the ring's robust noise (1.4826 x the median
+     * |deviation| within the sectors) the face is verified, and the
+     * roughness allowed (1 mm) takes that noise in as the range model's
+     * does. Two sectors 9 mm below the rest (a step: every point off by
+     * the same, no scatter added) stay an edge. */
+    enum { PER = 5, SECT = 8, N = PER * SECT };
+    static float p[N][3];
+    int *scratch = malloc(SEAL_POINTS_MAX * sizeof *scratch);
+    voxel_index *vi = voxel_index_create(N);
+    const float up[3] = { 0, 0, 1 }, origin[3] = { 0, 0, 0 };
+    /* The plane tests only (no quadric): the fields not named are 0. */
+    seal_params sp = { .radius_m = 0.01f, .rms_max_m = 0.001f, .height_tol_m = 0.003f, .ring_inner = 0.7f,
+                       .ring_outer = 1.3f, .sectors = SECT, .sector_on_frac = 0.8f, .min_expected = 3.0f,
+                       .min_coverage = 0.75f };
+    const double noise_mm[PER] = { 1.2, -1.5, 1.8, -1.0, 1.4 };
+    const float density = 1.0f;   /* no sector expects a point: the points decide */
+    for (int kind = 0; kind < 2; kind++) {
+        for (int s = 0; s < SECT; s++)
+            for (int k = 0; k < PER; k++) {
+                double th = 2.0 * M_PI * (s + (k + 0.5) / PER) / SECT - M_PI, rk = k % 2 ? 0.0115 : 0.0085;
+                double h = noise_mm[(k + s) % PER] * 1e-3;
+                if (kind == 0 && s == 3 && k >= 3)
+                    h = k == 3 ? 0.004 : -0.004;   /* the two noisy points */
+                if (kind == 1 && (s == 5 || s == 6))
+                    h -= 0.009;                    /* the step */
+                p[s * PER + k][0] = (float)(rk * cos(th));
+                p[s * PER + k][1] = (float)(rk * sin(th));
+                p[s * PER + k][2] = (float)h;
+            }
+        ck_assert_int_eq(voxel_index_build(vi, (const float (*)[3])p, N, 0.01f), 0);
+        seal_report rep;
+        seal_params off = sp;
+        seal_verdict v = seal_check(&off, vi, (const float (*)[3])p, NULL, origin, up, density, scratch, &rep);
+        ck_assert_int_eq(rep.n_ring, N);
+        ck_assert_float_eq(rep.height_tol_m, 0.003f);
+        ck_assert_int_eq(v, SEAL_BAD);
+        ck_assert_int_eq(rep.why, SEAL_WHY_EDGE);
+        seal_params on = sp;
+        on.noise_k = 2.5f;
+        on.noise_tol_max_m = 0.006f;
+        v = seal_check(&on, vi, (const float (*)[3])p, NULL, origin, up, density, scratch, &rep);
+        ck_assert_float_gt(rep.height_tol_m, 0.004f);
+        ck_assert_float_le(rep.height_tol_m, 0.006f);
+        if (kind == 0) {
+            ck_assert_int_eq(rep.bad_sectors, 0);
+            ck_assert_float_gt(rep.rms_m, 0.001f);   /* rough by the range model alone */
+            ck_assert_int_eq(v, SEAL_OK);
+        } else {
+            ck_assert_msg(rep.bad_sectors >= 1, "tol %.2f mm rms %.2f", rep.height_tol_m * 1e3, rep.rms_m * 1e3);
+            ck_assert_int_eq(v, SEAL_BAD);
+            ck_assert_int_eq(rep.why, SEAL_WHY_EDGE);
+        }
+    }
+    /* A clean flat ring: its noise is below the range model's, which stands. */
+    for (int t = 0; t < N; t++)
+        p[t][2] = 0.0f;
+    ck_assert_int_eq(voxel_index_build(vi, (const float (*)[3])p, N, 0.01f), 0);
+    seal_report rep;
+    seal_params on = sp;
+    on.noise_k = 2.5f;
+    on.noise_tol_max_m = 0.006f;
+    ck_assert_int_eq(seal_check(&on, vi, (const float (*)[3])p, NULL, origin, up, density, scratch, &rep), SEAL_OK);
+    ck_assert_float_eq(rep.height_tol_m, 0.003f);
+    voxel_index_destroy(vi);
+    free(scratch);
+}
+END_TEST
+
 START_TEST(test_pose_straight_down)
 {
     /* The most common pick, where Equation 29 gives (0, 0, 0, 0) (E2). */
@@ -732,6 +806,7 @@ int main(void)
     tcase_add_test(tc, test_normals_vertical_face_e9);
     tcase_add_test(tc, test_seal_spread_sees_curvature);
     tcase_add_test(tc, test_seal_sparse_ring_not_verified);
+    tcase_add_test(tc, test_seal_tolerance_follows_ring_noise);
     tcase_add_test(tc, test_pose_straight_down);
     tcase_add_test(tc, test_pose_tool_z_into_surface);
     tcase_add_test(tc, test_approach_point);

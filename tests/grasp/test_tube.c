@@ -123,7 +123,8 @@ static seal_params seal_from(const grasp_suction_params *sp, float dist_m)
                       (float)sp->fit.outlier_k, (float)sp->fit.refine_max_deg,
                       (float)sp->seal.axis_agree_deg, sp->seal.rms_quadric,
                       (float)sp->fit.tube_radius_max_m, (float)sp->fit.tube_ratio_max,
-                      (float)sp->fit.tube_half_len_m };
+                      (float)sp->fit.tube_half_len_m, (float)sp->ring.noise_k,
+                      (float)sp->ring.noise_tol_max_m };
     return s;
 }
 
