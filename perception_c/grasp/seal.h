@@ -30,6 +30,12 @@
  * and gap. The roughness test then measures the ring about the quadric
  * (rms_of_quadric): about a plane, a tube's sag looks rough.
  *
+ * The height tolerance and the roughness allowed come from the range
+ * model (the caller's); with noise_k they widen to the ring's own noise,
+ * measured inside the sectors (a dark or shiny top's sensor noise is up
+ * to 6 x the model's, and a step shifts whole sectors, not the scatter
+ * within one).
+ *
  * Where the cloud is too sparse to see the ring (a far object, a coarse
  * sensor), or, with the spread test on, holds too few ring points (12)
  * to fit the quadric, the answer is SEAL_UNKNOWN rather than a guess
