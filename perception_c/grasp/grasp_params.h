@@ -115,7 +115,7 @@ typedef struct {
     double min_expected;        /* an empty sector where this many points were expected is an edge */
     double min_coverage;        /* share of sectors verified for a verified seal */
     double noise_k;             /* the sector test's height tolerance is at least this x
-                                   the ring's robust noise (1.4826 x median |height|);
+                                   the ring's noise measured within its sectors (seal.h);
                                    0 off */
     double noise_tol_max_m;     /* ... up to this */
 } grasp_seal_ring_params;

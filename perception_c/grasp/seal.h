@@ -101,9 +101,11 @@ typedef struct {
     float tube_half_len_m;
     /* The ring's own noise (zeros: off, the range model's height_tol_m only): */
     float noise_k;          /* with 12+ ring points, the sector test's height
-                               tolerance is at least this x the ring's robust
-                               spread (1.4826 x median |height| off the seated
-                               surface): the ring's measured noise; 0: off */
+                               tolerance is at least this x the ring's noise:
+                               1.4826 x the median deviation of each point from
+                               its own sector's mean (a step or an edge moves
+                               whole sectors, so it does not widen it); the
+                               roughness allowed takes that noise in too; 0: off */
     float noise_tol_max_m;  /* the noise may widen the tolerance up to this */
 } seal_params;
 
