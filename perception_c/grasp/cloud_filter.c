@@ -267,8 +267,15 @@ static int two_cloud_grow(cloud_filter *cf, const float (*raw)[3], int n_raw, co
     centroid(raw, n_raw, c);
     dist_stats(raw, n_raw, c, &mu, &sd);
 
-    /* Supporting plane from the points outside the segment. */
-    float share = ransac_plane(cf, ext, n_ext, p, c, pl);
+    /* Supporting plane: the given one, or from the points outside the
+     * segment. */
+    float share;
+    if (p->support) {
+        memcpy(pl, p->support, sizeof pl);
+        share = 1.0f;
+    } else {
+        share = ransac_plane(cf, ext, n_ext, p, c, pl);
+    }
     int have_plane = share >= p->plane_min_frac;
     if (have_plane) {
         float toward = plane_dist(pl, p->view_m);

@@ -35,6 +35,8 @@ typedef struct {
     float view_m[3];        /* the camera origin in the clouds' frame (orients the plane) */
     float up[3];            /* the world's up in the clouds' frame; zero: unknown */
     float up_max_deg;       /* with up known: the plane's normal within this of it */
+    const float *support;   /* the supporting plane, n . x + d = 0, if known (the whole
+                               frame's, target.h); NULL: fitted to ext */
 } cloud_connected_params;
 
 /* The better variant: fit the supporting plane (RANSAC, least-squares

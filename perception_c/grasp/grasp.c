@@ -774,6 +774,7 @@ static int filter_two_cloud(grasp_ctx *g, const grasp_cloud_params *cp, const ri
             /* Robot +Z in the camera frame: row 2 of R (R^T e_z). */
             .up = { (float)T->R[6], (float)T->R[7], (float)T->R[8] },
             .up_max_deg = (float)cp->plane_up_max_deg,
+            .support = in->support_cam,
         };
         const uint8_t *obj = cp->filter == GRASP_FILTER_OBJECT ? in->ext_object : NULL;
         n = obj ? cloud_two_cloud_object(g->cf, in->raw, in->n_raw, in->ext, in->n_ext, obj, &cc, plane_cam,

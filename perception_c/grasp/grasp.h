@@ -73,6 +73,9 @@ typedef struct {
     int n_forbid;
     int ignore_reach;          /* skip the workspace, reach and approach-angle checks */
     const grasp_image *image;  /* optional: the colour, for the seam test (NULL: none) */
+    const float *support_cam;  /* optional: the support plane under the object, camera frame
+                                  (n . x + d = 0, unit n toward the camera, target.h);
+                                  NULL: the filter fits it to P_extended */
 } grasp_input;
 
 typedef enum {

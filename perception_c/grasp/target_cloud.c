@@ -45,4 +45,5 @@ void target_cloud_fill(target_cloud *c, const target_result *t, const frame *loa
     in->n_ext = (int)t->n_extended;
     in->ext_object = t->object;
     in->image = &c->image;
+    in->support_cam = t->has_support ? t->support_cam : NULL;
 }

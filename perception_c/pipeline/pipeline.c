@@ -1,6 +1,7 @@
 /* pipeline.c — preprocess, segment, target, with buffers per resolution. */
 #include "perception_c/pipeline/pipeline.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -131,6 +132,31 @@ int pipeline_segment(pipeline *pl, const frame *raw, char *err, size_t err_len)
     return PNC_OK;
 }
 
+/* The support plane the hit stands on, for the grasp's filter: of the
+ * frame's planes, the nearest under the hit. Only under a calibration
+ * file, where the planes are the table and the floor, found over the
+ * whole frame; the grasp's own fit sees only the table round the object
+ * (a few hundred points beside a banana) and came out tilted by 3-20 deg
+ * on most synthetic scenes, leaving table points in the object's cloud. */
+static void support_under_hit(const pipeline *pl, target_result *r)
+{
+    r->has_support = 0;
+    if (!pl->work->has_calib_file)
+        return;
+    double best = INFINITY;
+    for (int i = 0; i < pl->sres.n_planes; i++) {
+        const support_plane *s = &pl->sres.planes[i];
+        const double h = support_plane_dist(s, r->hit_cam);
+        if (h < -pl->p.support.dist_m || h >= best)
+            continue;
+        best = h;
+        for (int a = 0; a < 3; a++)
+            r->support_cam[a] = (float)s->n_cam[a];
+        r->support_cam[3] = (float)s->d_m;
+        r->has_support = 1;
+    }
+}
+
 int pipeline_target(pipeline *pl, const int *uv, target_result *r, char *err, size_t err_len)
 {
     if (!pl->labels) {
@@ -143,6 +169,7 @@ int pipeline_target(pipeline *pl, const int *uv, target_result *r, char *err, si
                                     &pl->p.target, r, err, err_len)
                 : target_from_skeleton(pl->tf, pl->work, pl->labels, sup, &pl->p.target, r, err,
                                        err_len);
+    if (rc == PNC_OK) support_under_hit(pl, r);
     pl->timing.target_ms = pnc_now_ms() - t0;
     return rc;
 }

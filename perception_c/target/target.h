@@ -200,6 +200,10 @@ typedef struct {
                                   the ray's origin moved back this far, to its start */
     long   split_px;           /* > 0: the hit segment was joined to the person; the
                                   target is its part off the body, this many pixels */
+    int    has_support;        /* support_cam holds the support plane under the hit */
+    float  support_cam[4];     /* n . x + d = 0, camera frame, unit n toward the camera:
+                                  the whole frame's plane (support.h) the object stands
+                                  on, set by pipeline_target under a calibration file */
 } target_result;
 
 typedef struct target_finder target_finder;

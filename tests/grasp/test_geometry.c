@@ -176,7 +176,7 @@ START_TEST(test_connected_filter_drops_table_and_neighbour)
     synth_to_camera(&T, &raw, 0);
     cloud_filter *cf = cloud_filter_create(ext.n);
     int *keep = malloc(ext.n * sizeof *keep);
-    cloud_connected_params p = { 0.008f, 200, 0.3f, 0.01f, 3.0f, { 0, 0, 0 }, { 0, 0, 0 }, 25.0f };
+    cloud_connected_params p = { 0.008f, 200, 0.3f, 0.01f, 3.0f, { 0, 0, 0 }, { 0, 0, 0 }, 25.0f, NULL };
     float plane[4];
     int n = cloud_two_cloud_connected(cf, (const float (*)[3])raw.p, raw.n,
                                       (const float (*)[3])ext.p, ext.n, &p, plane, keep);
@@ -239,7 +239,7 @@ START_TEST(test_object_filter_stays_on_the_object)
     for (int i = 0; i < n_box; i++) obj[i] = 1;
     cloud_filter *cf = cloud_filter_create(ext.n);
     int *keep = malloc(ext.n * sizeof *keep);
-    cloud_connected_params p = { 0.008f, 200, 0.3f, 0.01f, 0.0f, { 0, 0, 0 }, { 0, 0, 0 }, 25.0f };
+    cloud_connected_params p = { 0.008f, 200, 0.3f, 0.01f, 0.0f, { 0, 0, 0 }, { 0, 0, 0 }, 25.0f, NULL };
     float plane[4];
     int counts[3][3];   /* filter x (box, second box, table) */
     for (int pass = 0; pass < 3; pass++) {
@@ -297,7 +297,7 @@ START_TEST(test_object_filter_keeps_grown_points_on_the_plane)
     synth_to_camera(&T, &raw, 0);
     cloud_filter *cf = cloud_filter_create(ext.n);
     int *keep = malloc(ext.n * sizeof *keep);
-    cloud_connected_params p = { 0.008f, 200, 0.3f, 0.01f, 0.0f, { 0, 0, 0 }, { 0, 0, 0 }, 25.0f };
+    cloud_connected_params p = { 0.008f, 200, 0.3f, 0.01f, 0.0f, { 0, 0, 0 }, { 0, 0, 0 }, 25.0f, NULL };
     float plane[4];
     int kept[2], table[2];
     for (int pass = 0; pass < 2; pass++) {
@@ -330,6 +330,70 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* A low box (2 cm) on a table seen with 3 mm of depth noise, the table
+ * 30 x 30 cm round it. Given the table's plane (the whole frame's, as the
+ * pipeline passes it under a calibration), the filter takes it as is:
+ * every table point more than the band under or on it is dropped, every
+ * point of the box's top is kept. The control: the plane fitted to this
+ * patch alone comes out tilted and leaves table points in the cloud. */
+START_TEST(test_connected_filter_given_support_plane)
+{
+    rigid3 T;
+    rigid3_thesis_default(&T);
+    synth_cloud ext, raw;
+    synth_init(&ext, 20000);
+    synth_init(&raw, 5000);
+    uint64_t rng = 21;
+    double lo[3] = { 0.95, -0.03, 0.0 }, hi[3] = { 1.01, 0.03, 0.02 };
+    synth_box_visible(&ext, lo, hi, 0.004, 0.003, &rng);
+    int n_box = ext.n;
+    double to[3] = { 0.83, -0.15, 0.0 }, tu[3] = { 0.30, 0, 0 }, tv[3] = { 0, 0.30, 0 };
+    synth_rect(&ext, to, tu, tv, 0.004, 0.003, &rng);
+    uint8_t *is_top = calloc((size_t)ext.n, 1);
+    int n_top = 0;
+    for (int i = 0; i < n_box; i++)
+        if (ext.p[i][2] > 0.012f) {
+            memcpy(raw.p[raw.n++], ext.p[i], sizeof raw.p[0]);
+            is_top[i] = 1;
+            n_top++;
+        }
+    synth_to_camera(&T, &ext, 0);
+    synth_to_camera(&T, &raw, 0);
+    /* The table z = 0 in the camera frame: n = R^T e_z (toward the camera,
+     * which is above it), d = -n . (R^T (0 - t)) = n_robot . t. */
+    float support[4] = { (float)T.R[6], (float)T.R[7], (float)T.R[8], (float)T.t[2] };
+    cloud_filter *cf = cloud_filter_create(ext.n);
+    int *keep = malloc(ext.n * sizeof *keep);
+    cloud_connected_params p = { 0.008f, 200, 0.15f, 0.01f, 0.0f, { 0, 0, 0 },
+                                 { (float)T.R[6], (float)T.R[7], (float)T.R[8] }, 25.0f, support };
+    float plane[4];
+    int kept[2];
+    for (int given = 1; given >= 0; given--) {
+        p.support = given ? support : NULL;
+        int n = cloud_two_cloud_connected(cf, (const float (*)[3])raw.p, raw.n,
+                                          (const float (*)[3])ext.p, ext.n, &p, plane, keep);
+        int top = 0, table = 0;
+        for (int i = 0; i < n; i++) {
+            top += is_top[keep[i]];
+            if (keep[i] >= n_box) table++;
+        }
+        kept[given] = table;
+        if (given) {
+            for (int a = 0; a < 4; a++)
+                ck_assert_float_eq(plane[a], support[a]);
+            ck_assert_int_eq(table, 0);
+            ck_assert_int_eq(top, n_top);
+        }
+    }
+    ck_assert_int_gt(kept[0], 0);   /* the control: the patch's own plane leaves table points */
+    free(is_top);
+    cloud_filter_destroy(cf);
+    free(keep);
+    synth_free(&ext);
+    synth_free(&raw);
+}
+END_TEST
+
 START_TEST(test_connected_filter_table_not_top_face)
 {
     /* The segment is only the box's front face; its top face (20 x 20 cm)
@@ -358,7 +422,7 @@ START_TEST(test_connected_filter_table_not_top_face)
     cloud_filter *cf = cloud_filter_create(ext.n);
     int *keep = malloc(ext.n * sizeof *keep);
     cloud_connected_params p = { 0.008f, 300, 0.15f, 0.01f, 0.0f, { 0, 0, 0 },
-                                 { (float)T.R[6], (float)T.R[7], (float)T.R[8] }, 25.0f };
+                                 { (float)T.R[6], (float)T.R[7], (float)T.R[8] }, 25.0f, NULL };
     float plane[4];
     int n = cloud_two_cloud_connected(cf, (const float (*)[3])raw.p, raw.n,
                                       (const float (*)[3])ext.p, ext.n, &p, plane, keep);
@@ -801,6 +865,7 @@ int main(void)
     tcase_add_test(tc, test_uniform_filter_spacing);
     tcase_add_test(tc, test_connected_filter_drops_table_and_neighbour);
     tcase_add_test(tc, test_connected_filter_table_not_top_face);
+    tcase_add_test(tc, test_connected_filter_given_support_plane);
     tcase_add_test(tc, test_plane_normal_exact);
     tcase_add_test(tc, test_plane_normal_noise);
     tcase_add_test(tc, test_normals_vertical_face_e9);

@@ -146,6 +146,9 @@ START_TEST(test_click_targets_grasp_inside_box)
         target_result t;
         int px[2] = { c->u, c->v };
         ck_assert_msg(pipeline_target(pl, px, &t, err, sizeof err) == 0, "%s: %s", c->folder, err);
+        /* No calibration file: the frame's planes need not be the table
+         * (pipeline.c), the grasp's filter fits its own. */
+        ck_assert_int_eq(t.has_support, 0);
         for (size_t i = 0; i < t.n_raw; i++)
             memcpy(raw[i], t.p_raw[i].xyz, sizeof raw[i]);
         for (size_t i = 0; i < t.n_extended; i++)

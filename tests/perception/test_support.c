@@ -365,6 +365,13 @@ START_TEST(pointing_at_a_box_gives_the_whole_box)
     }
     for (size_t k = 0; k < r.n_raw; k++) ck_assert(is_box[r.p_raw[k].v * W + r.p_raw[k].u]);
     ck_assert_int_eq((long)r.n_raw, box1);
+    /* The plane under the box for the grasp's filter: the table, robot
+     * z = 0 — its normal robot +Z in the camera frame (row 2 of R), its
+     * offset the camera's height t_z (to the fit's noise-free precision). */
+    ck_assert_int_eq(r.has_support, 1);
+    const double *R = f->T_robot_cam.R;
+    for (int a = 0; a < 3; a++) ck_assert_double_eq_tol(r.support_cam[a], R[6 + a], 1e-4);
+    ck_assert_double_eq_tol(r.support_cam[3], f->T_robot_cam.t[2], 1e-4);
     pipeline_destroy(pl);
     frame_destroy(f);
     free(is_box);
