@@ -39,8 +39,9 @@ typedef struct {
                                frame's, target.h); NULL: fitted to ext */
 } cloud_connected_params;
 
-/* The better variant: fit the supporting plane (RANSAC, least-squares
- * refined) to the points of ext that are not in raw, drop ext's points on
+/* The better variant: take the supporting plane p->support when given,
+ * else fit it (RANSAC, least-squares
+ * refined) to the points of ext that are not in raw; drop ext's points on
  * or beyond it, then keep the points connected to raw through chains of
  * steps <= connect_m. With up known, the supporting plane is the lowest
  * near-horizontal plane holding enough points, under raw's centroid (so a

@@ -136,8 +136,9 @@ int pipeline_segment(pipeline *pl, const frame *raw, char *err, size_t err_len)
  * frame's planes, the nearest under the hit. Only under a calibration
  * file, where the planes are the table and the floor, found over the
  * whole frame; the grasp's own fit sees only the table round the object
- * (a few hundred points beside a banana) and came out tilted by 3-20 deg
- * on most synthetic scenes, leaving table points in the object's cloud. */
+ * (a few hundred points beside a banana) and came out tilted: on seed 7
+ * more than 3 deg on 115 of 197 grasps (median 3.6, max 24), leaving
+ * table points in the object's cloud. */
 static void support_under_hit(const pipeline *pl, target_result *r)
 {
     r->has_support = 0;

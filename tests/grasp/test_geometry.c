@@ -332,10 +332,9 @@ static int cmp_double(const void *a, const void *b)
 
 /* A low box (2 cm) on a table seen with 3 mm of depth noise, the table
  * 30 x 30 cm round it. Given the table's plane (the whole frame's, as the
- * pipeline passes it under a calibration), the filter takes it as is:
- * every table point more than the band under or on it is dropped, every
- * point of the box's top is kept. The control: the plane fitted to this
- * patch alone comes out tilted and leaves table points in the cloud. */
+ * pipeline passes it under a calibration), the filter takes it as is: no
+ * table point is kept, every point of the box's top is. The control: the
+ * plane fitted to this patch alone leaves table points in the cloud. */
 START_TEST(test_connected_filter_given_support_plane)
 {
     rigid3 T;
