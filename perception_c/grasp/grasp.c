@@ -91,6 +91,9 @@ int grasp_params_check(const grasp_params *p, char *err, size_t err_len)
     CHECK(s->select.tube_window_m >= 0.0 && s->select.tube_window_m <= 0.1, "[grasp] seal_tube_window_m: must be in [0, 0.1]");
     CHECK(s->select.tube_along_m >= 0.0 && s->select.tube_along_m <= 0.1, "[grasp] seal_tube_along_m: must be in [0, 0.1]");
     CHECK(s->select.tube_gain_m >= 0.0 && s->select.tube_gain_m < 0.01, "[grasp] seal_tube_gain_m: must be in [0, 0.01)");
+    CHECK(s->select.level_noise_ratio >= 0.0 && s->select.level_noise_ratio <= 100.0,
+          "[grasp] level_noise_ratio: must be in [0, 100]");
+    CHECK(s->select.level_band_m > 0.0 && s->select.level_band_m <= 0.05, "[grasp] level_band_m: must be in (0, 0.05]");
     CHECK(s->seam.check == 0 || s->seam.check == 1, "[grasp] seam_check: must be 0 or 1");
     CHECK(s->seam.rel_margin >= 0.0 && s->seam.rel_margin <= 1.0, "[grasp] seam_rel_margin: must be in [0, 1]");
     CHECK(s->seam.abs_margin >= 0.0 && s->seam.abs_margin <= 255.0, "[grasp] seam_abs_margin: must be in [0, 255]");
@@ -319,6 +322,8 @@ typedef struct {
     float               flattest_spread;
     int                 cur;           /* order index of the candidate being tried */
     const seam_view    *seam;          /* the frame's line pixels, NULL: no seam test */
+    const float        *fixed_axis;    /* non-NULL: the cup's axis whatever the fits say
+                                          (the level top's) */
     int                 scan;          /* the competition among verified spots: pass 0's
                                           test, nothing counted or recorded */
 } select_env;
@@ -524,7 +529,10 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
     if (!quiet)
         r->n_tried++;
     float axis[3];
-    mean_normal_axis(e, i, axis);
+    if (e->fixed_axis)
+        memcpy(axis, e->fixed_axis, sizeof axis);
+    else
+        mean_normal_axis(e, i, axis);
     float dist = forbidden_dist(e->in, q);
     if (dist >= 0.0f)
         REJECT(GRASP_REJ_FORBIDDEN, dist);
@@ -536,6 +544,8 @@ static int try_candidate(select_env *e, int i, float centre_dist, int pass)
     int verified;
     if (check_seal(e, i, axis, pass, quiet, &rep, &verified) != 0)
         return -1;
+    if (e->fixed_axis)
+        memcpy(axis, e->fixed_axis, sizeof axis);
     if (e->check_angle && axis[2] < e->cos_tilt)
         REJECT(GRASP_REJ_ANGLE, tilt_deg(axis));
     float appr[3];
@@ -968,6 +978,120 @@ static int order_candidates(grasp_ctx *g, const grasp_select_params *sel, const 
     return nc;
 }
 
+/* How much noisier the cloud is than the range model: 1.4826 x the
+ * median, over up to LEVEL_SAMPLES points spread through it, of each
+ * point's offset along its normal from the mean of its neighbours,
+ * over the model's sigma at its range (seal_noise_per_m2 x range^2).
+ * In pnc-eval's scenes 1.0-2.4 on bright objects at about 1.2 m (the
+ * model's sigma there is 0.58 mm; the offset also holds the surface's
+ * curvature), 2.2-4.8 on black ones (docs/evaluation.md, "The level
+ * top"). Six of the real frames' click targets (structured-light
+ * sensors) give 2.0-3.9 on bright ones: the model must be the sensor's
+ * (seal_noise_per_m2). 0 when too few points have neighbours. */
+#define LEVEL_SAMPLES 512
+static float cloud_noise_ratio(const grasp_ctx *g, const grasp_params *p, const rigid3 *T, int n)
+{
+    const float (*cloud)[3] = (const float (*)[3])g->cloud;
+    const float (*nrm)[3] = (const float (*)[3])g->nrm;
+    const float view[3] = { (float)T->t[0], (float)T->t[1], (float)T->t[2] };
+    int k = p->normals.k, stride = n > LEVEL_SAMPLES ? (n + LEVEL_SAMPLES - 1) / LEVEL_SAMPLES : 1, m = 0;
+    keyed s[LEVEL_SAMPLES];
+    for (int i = 0; i < n && m < LEVEL_SAMPLES; i += stride) {
+        const int *nb = g->nbr + (size_t)i * k;
+        double c[3] = { 0, 0, 0 };
+        int cnt = 0;
+        for (; cnt < k && nb[cnt] >= 0; cnt++)
+            for (int a = 0; a < 3; a++)
+                c[a] += cloud[nb[cnt]][a];
+        if (cnt < 4)
+            continue;
+        float off = 0.0f, dv[3];
+        for (int a = 0; a < 3; a++) {
+            off += (cloud[i][a] - (float)(c[a] / cnt)) * nrm[i][a];
+            dv[a] = cloud[i][a] - view[a];
+        }
+        float sigma = (float)p->suction.seal.noise_per_m2 * dot3(dv, dv);
+        if (sigma > 0.0f)
+            s[m++] = (keyed){ .key = fabsf(off) / sigma, .idx = i };
+    }
+    if (m < 16)
+        return 0.0f;
+    sort_keyed(s, (size_t)m, by_key_asc);
+    return 1.4826f * s[m / 2].key;
+}
+
+/* The level top: the cloud point nearest (along the support plane) the
+ * centroid of the points within band_m below the cloud's top, the 95th
+ * percentile of the heights above the plane (of up to LEVEL_SAMPLES
+ * points: the highest ones are the noise's). -1 when there is none. */
+static int level_top_point(grasp_ctx *g, const grasp_suction_params *sp, const grasp_result *r)
+{
+    double band_m = sp->select.level_band_m;
+    const float (*cloud)[3] = (const float (*)[3])g->cloud;
+    const float *pl = r->plane_robot;
+    int n = r->n_cloud, stride = n > LEVEL_SAMPLES ? (n + LEVEL_SAMPLES - 1) / LEVEL_SAMPLES : 1, m = 0;
+    keyed s[LEVEL_SAMPLES];
+    for (int i = 0; i < n && m < LEVEL_SAMPLES; i += stride)
+        s[m++] = (keyed){ .key = dot3(pl, cloud[i]) + pl[3], .idx = i };
+    if (m == 0)
+        return -1;
+    sort_keyed(s, (size_t)m, by_key_asc);
+    float low = s[(m - 1) * 95 / 100].key - (float)band_m;
+    double c[3] = { 0, 0, 0 };
+    int nb = 0;
+    for (int i = 0; i < n; i++)
+        if (dot3(pl, cloud[i]) + pl[3] >= low) {
+            for (int a = 0; a < 3; a++)
+                c[a] += cloud[i][a];
+            nb++;
+        }
+    if (nb == 0)
+        return -1;
+    float top[3] = { (float)(c[0] / nb), (float)(c[1] / nb), (float)(c[2] / nb) };
+    int best = -1;
+    float best_d = INFINITY;
+    for (int i = 0; i < n; i++) {
+        float d[3] = { cloud[i][0] - top[0], cloud[i][1] - top[1], cloud[i][2] - top[2] };
+        float h = dot3(d, pl), dd = dot3(d, d) - h * h;
+        if (dd < best_d) {
+            best_d = dd;
+            best = i;
+        }
+    }
+    return best;
+}
+
+/* The level top's try (select.level_*), 0 when it gave the pose: on a
+ * cloud too noisy for a local normal (a black surface's depth noise is
+ * 3.5 x a bright one's and 40 % of its pixels drop out; its local axes
+ * are 10-16 deg off, where a 10 mm lip allows 2-5) the object's top is
+ * still well placed, and an object at rest on the support plane has a
+ * level top: the cup goes there along the plane's normal. Only with the
+ * frame's support plane (a calibrated frame: the plane is the whole
+ * table's, and up is the robot's). A line in colour under the lip
+ * refuses the spot, and so do the forbidden, angle, reach and collision
+ * checks; the depth's seal verdict does not (on this noise it refuses
+ * level tops that seal), nor does its fitted axis count. */
+static int try_level_top(select_env *e, grasp_result *r)
+{
+    const grasp_select_params *sel = &e->p->suction.select;
+    if (!(sel->level_noise_ratio > 0.0) || !e->in->support_cam || !r->have_plane || e->in->ignore_reach ||
+        !(r->cloud_noise_ratio >= sel->level_noise_ratio))
+        return -1;
+    int i = level_top_point(e->g, &e->p->suction, r);
+    if (i < 0)
+        return -1;
+    const float *q = e->cloud[i];
+    float d[3] = { q[0] - r->centre_m[0], q[1] - r->centre_m[1], 0.0f };
+    if (e->seam && seam_ring_crosses(e->seam, q, r->plane_robot, (float)e->p->suction.tool.cup_radius_m))
+        return -1;
+    e->fixed_axis = r->plane_robot;
+    r->n_tried++;
+    int rc = try_candidate(e, i, sqrtf(dot3(d, d)), 2);
+    e->fixed_axis = NULL;
+    return rc;
+}
+
 /* The checks and step 9 over the first max_candidates of the nc ordered
  * candidates. Pass 0: a verified seal. Only when none passed, pass 1: a
  * spot whose seal the cloud is too sparse to judge; then, unless
@@ -988,6 +1112,8 @@ static void select_spot(grasp_ctx *g, const grasp_params *p, const rigid3 *T, co
         .flattest = -1,
         .seam = seam,
     };
+    if (try_level_top(&env, r) == 0)
+        return;
     int limit = nc < sp->select.max_candidates ? nc : sp->select.max_candidates;
     int passes = !sp->seal.check ? 1 : sp->seal.required ? 2 : 3;
     for (int pass = 0; pass < passes && r->chosen < 0; pass++) {
@@ -1052,6 +1178,7 @@ int grasp_run(grasp_ctx *g, const grasp_params *p, const rigid3 *T, const grasp_
     to_robot_frame(g, T, plane_cam, r);
     t = lap(r, GRASP_STAGE_TRANSFORM, t);
     estimate_normals(g, p, T, r);
+    r->cloud_noise_ratio = cloud_noise_ratio(g, p, T, r->n_cloud);
     t = lap(r, GRASP_STAGE_NORMALS, t);
     score_points(g, &p->suction, r);
     estimate_centre(g, &p->suction.select, r);

@@ -16,7 +16,10 @@
  *        collision (libccd); a candidate that fails is dropped and the
  *        next is taken. Spots whose seal the cloud is too sparse to judge
  *        come after the verified ones, and (seal_required = 0) the best
- *        failing spot after those, reported in result.seal
+ *        failing spot after those, reported in result.seal. On a cloud
+ *        far noisier than the range model (a black object) with the
+ *        frame's support plane, its level top along the plane's normal is
+ *        tried before all of them (select.level_*)
  *     -> pose (E2, E3, E10) and the approach point.
  *
  * The parameters are grouped in grasp_params, whose defaults
@@ -145,6 +148,8 @@ typedef struct {
     float seal_tube_rise_m;    /* on a tube, its rise along it at R_g (seal.h), NAN: no tube */
     float seal_tube_dir[3];
     int   n_seal_why[SEAL_WHY_COUNT];  /* seal rejections by reason (pass 0) */
+    float cloud_noise_ratio;   /* the cloud's scatter about its local planes over the
+                                  range model's (grasp.c cloud_noise_ratio), 0: unknown */
 
     int   n_tried;             /* candidates looked at, the chosen one included */
     int   n_rejected[GRASP_REJ_COUNT];

@@ -77,6 +77,13 @@ typedef struct {
     double tube_along_m;        /* ... and this along the tube compete on the tube's rise
                                    along it (round the tube, not along it); 0: off */
     double tube_gain_m;         /* a spot wins only with this much less rise */
+    double level_noise_ratio;   /* a cloud this many times noisier than the range model
+                                   (seal.noise_per_m2) has no trustworthy local normal: the
+                                   level top (below) is tried first; 0: off */
+    double level_band_m;        /* the level top: the points within this below the cloud's
+                                   top (its 95th height percentile above the support plane),
+                                   the cup at the point nearest their centroid, its axis the
+                                   plane's normal */
 } grasp_select_params;
 
 /* The pose sent: where the approach starts and how far the search runs. */
@@ -226,7 +233,8 @@ static inline void grasp_params_default(grasp_params *p)
         .select = { .k_best = 0, .centre = GRASP_CENTRE_BBOX, .tilt_cost_m_per_rad = 0.0,
                     .centre_horizontal = 1, .max_candidates = 20000,
                     .prefer_m = 0.005, .prefer_max = 32, .prefer_gain_m = 0.0003,
-                    .tube_window_m = 0.02, .tube_along_m = 0.004, .tube_gain_m = 0.00005 },
+                    .tube_window_m = 0.02, .tube_along_m = 0.004, .tube_gain_m = 0.00005,
+                    .level_noise_ratio = 2.5, .level_band_m = 0.005 },
         .pose = { .approach_m = 0.05, .search_past_m = 0.02, .standoff_m = 0.015 },
         .seal = { .check = 1, .required = 0, .rms_max_m = 0.001, .height_tol_m = 0.003,
                   .noise_per_m2 = 0.0004, .spread_max_m = 0.0035, .press_m = 0.001,

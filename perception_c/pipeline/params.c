@@ -247,6 +247,8 @@ static const key_def keys[] = {
     { "grasp", "seal_tube_window_m", K_DOUBLE, GS(select.tube_window_m), 0, 0.1, NULL },
     { "grasp", "seal_tube_along_m", K_DOUBLE, GS(select.tube_along_m), 0, 0.1, NULL },
     { "grasp", "seal_tube_gain_m", K_DOUBLE, GS(select.tube_gain_m), 0, 0.0099, NULL },
+    { "grasp", "level_noise_ratio", K_DOUBLE, GS(select.level_noise_ratio), 0, 100, NULL },
+    { "grasp", "level_band_m", K_DOUBLE, GS(select.level_band_m), 0.0001, 0.05, NULL },
     { "grasp", "seam_check", K_INT, GS(seam.check), 0, 1, NULL },
     { "grasp", "seam_rel_margin", K_DOUBLE, GS(seam.rel_margin), 0, 1, NULL },
     { "grasp", "seam_abs_margin", K_DOUBLE, GS(seam.abs_margin), 0, 255, NULL },

@@ -395,6 +395,92 @@ START_TEST(test_bad_input_refused)
 }
 END_TEST
 
+/* The table z = 0 in the camera frame of T, toward the camera (the
+ * support plane a calibrated frame hands the grasp). */
+static void support_plane_cam(const rigid3 *T, float out[4])
+{
+    for (int a = 0; a < 3; a++)
+        out[a] = (float)T->R[6 + a];
+    out[3] = (float)T->t[2];
+}
+
+/* The range model's sigma (seal_noise_per_m2 x range^2) at the box's top centre. */
+static double model_sigma_at_top(const scene *s)
+{
+    double d[3] = { 1.0 - s->T.t[0], 0.0 - s->T.t[1], BOX_HI[2] - s->T.t[2] };
+    return s->p.suction.seal.noise_per_m2 * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+START_TEST(test_level_top_on_noisy_box)
+{
+    /* A black box's cloud: 4 mm of noise, 5.5 x the range model's sigma
+     * at 1.3 m (pnc-eval's black objects measure 2.2-4.8). The level top
+     * puts the cup on the top face along the plane's normal; without it
+     * (the control) the fits' axis carries the noise. */
+    const double sigma = 0.004;
+    for (int on = 0; on < 2; on++) {
+        scene s;
+        scene_init(&s);
+        scene_box(&s, sigma);
+        float plane[4];
+        support_plane_cam(&s.T, plane);
+        s.in.support_cam = plane;
+        if (!on)
+            s.p.suction.select.level_noise_ratio = 0.0;
+        ck_assert_int_eq(scene_run(&s), PNC_OK);
+        const grasp_result *r = &s.r;
+        /* The measure sees less than the noise: each point's normal is
+         * fitted to its noisy neighbours and leans toward it, and the
+         * filters drop the farthest points (measured: 0.59 of sigma at 3
+         * mm, 0.57 at 4 mm). */
+        double expect = 0.58 * sigma / model_sigma_at_top(&s);
+        ck_assert_msg(fabs(r->cloud_noise_ratio - expect) < 0.1 * expect, "noise ratio %.3f, expected %.3f",
+                      (double)r->cloud_noise_ratio, expect);
+        double tilt = synth_angle_deg(r->normal, UP);
+        if (on) {
+            ck_assert_msg(tilt < 1e-3, "tilt %.5f deg", tilt);
+            ck_assert_float_eq_tol(r->contact_m[2], 0.08f, (float)(3.0 * sigma));
+            ck_assert_float_eq_tol(r->contact_m[0], 1.0f, 0.02f);
+            ck_assert_float_eq_tol(r->contact_m[1], 0.0f, 0.02f);
+            ck_assert_int_eq(r->n_tried, 1);
+        } else {
+            ck_assert_msg(tilt > 3.0, "tilt %.4f deg: the control should carry the noise (6.1 measured)", tilt);
+        }
+        assert_pose_consistent(r);
+        scene_free(&s);
+    }
+}
+END_TEST
+
+START_TEST(test_level_top_not_on_quiet_box)
+{
+    /* 0.5 mm of noise, under the range model's sigma: the gate stays shut
+     * and the pose is the one the level top's absence gives, bit for bit. */
+    grasp_result res[2];
+    for (int on = 0; on < 2; on++) {
+        scene s;
+        scene_init(&s);
+        scene_box(&s, 0.0005);
+        float plane[4];
+        support_plane_cam(&s.T, plane);
+        s.in.support_cam = plane;
+        if (!on)
+            s.p.suction.select.level_noise_ratio = 0.0;
+        ck_assert_int_eq(scene_run(&s), PNC_OK);
+        if (on)
+            ck_assert_msg(s.r.cloud_noise_ratio > 0.0f && s.r.cloud_noise_ratio < s.p.suction.select.level_noise_ratio,
+                          "noise ratio %.3f", (double)s.r.cloud_noise_ratio);
+        res[on] = s.r;
+        scene_free(&s);
+    }
+    for (int a = 0; a < 3; a++) {
+        ck_assert_float_eq(res[0].contact_m[a], res[1].contact_m[a]);
+        ck_assert_float_eq(res[0].normal[a], res[1].normal[a]);
+    }
+    ck_assert(synth_angle_deg(res[1].normal, UP) > 1e-4);
+}
+END_TEST
+
 START_TEST(test_thesis_baseline_runs)
 {
     /* The thesis's option set on the noisy box: a pick on the box, axis
@@ -427,6 +513,8 @@ int main(void)
     tcase_add_test(tc, test_table_slab_collision);
     tcase_add_test(tc, test_improper_calibration_refused);
     tcase_add_test(tc, test_bad_input_refused);
+    tcase_add_test(tc, test_level_top_on_noisy_box);
+    tcase_add_test(tc, test_level_top_not_on_quiet_box);
     tcase_add_test(tc, test_thesis_baseline_runs);
     suite_add_tcase(su, tc);
     SRunner *sr = srunner_create(su);
