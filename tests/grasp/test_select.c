@@ -19,6 +19,7 @@ typedef struct {
     grasp_ctx *g;
     grasp_result r;
     grasp_input in;
+    float support[4];   /* the support plane handed over, camera frame (support_cam) */
     uint64_t rng;
 } scene;
 
@@ -404,6 +405,20 @@ static void support_plane_cam(const rigid3 *T, float out[4])
     out[3] = (float)T->t[2];
 }
 
+/* The box (sigma_m noise) with the table handed over as the support
+ * plane, as a calibrated frame's is, the level top on or off; the
+ * grasp's status. */
+static int run_box_on_support(scene *s, double sigma_m, int level_on)
+{
+    scene_init(s);
+    scene_box(s, sigma_m);
+    support_plane_cam(&s->T, s->support);
+    s->in.support_cam = s->support;
+    if (!level_on)
+        s->p.suction.select.level_noise_ratio = 0.0;
+    return scene_run(s);
+}
+
 /* The range model's sigma (seal_noise_per_m2 x range^2) at the box's top centre. */
 static double model_sigma_at_top(const scene *s)
 {
@@ -420,14 +435,7 @@ START_TEST(test_level_top_on_noisy_box)
     const double sigma = 0.004;
     for (int on = 0; on < 2; on++) {
         scene s;
-        scene_init(&s);
-        scene_box(&s, sigma);
-        float plane[4];
-        support_plane_cam(&s.T, plane);
-        s.in.support_cam = plane;
-        if (!on)
-            s.p.suction.select.level_noise_ratio = 0.0;
-        ck_assert_int_eq(scene_run(&s), PNC_OK);
+        ck_assert_int_eq(run_box_on_support(&s, sigma, on), PNC_OK);
         const grasp_result *r = &s.r;
         /* The measure sees less than the noise: each point's normal is
          * fitted to its noisy neighbours and leans toward it, and the
@@ -459,14 +467,7 @@ START_TEST(test_level_top_not_on_quiet_box)
     grasp_result res[2];
     for (int on = 0; on < 2; on++) {
         scene s;
-        scene_init(&s);
-        scene_box(&s, 0.0005);
-        float plane[4];
-        support_plane_cam(&s.T, plane);
-        s.in.support_cam = plane;
-        if (!on)
-            s.p.suction.select.level_noise_ratio = 0.0;
-        ck_assert_int_eq(scene_run(&s), PNC_OK);
+        ck_assert_int_eq(run_box_on_support(&s, 0.0005, on), PNC_OK);
         if (on)
             ck_assert_msg(s.r.cloud_noise_ratio > 0.0f && s.r.cloud_noise_ratio < s.p.suction.select.level_noise_ratio,
                           "noise ratio %.3f", (double)s.r.cloud_noise_ratio);
