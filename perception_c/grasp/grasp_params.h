@@ -265,6 +265,7 @@ static inline void grasp_params_thesis(grasp_params *p)
     p->suction.select.tilt_cost_m_per_rad = 0.0;
     p->suction.select.centre = GRASP_CENTRE_CENTROID;   /* the thesis's "programming oversight" */
     p->suction.select.centre_horizontal = 0;            /* 3-D distance to the centre */
+    p->suction.select.level_noise_ratio = 0.0;          /* no level top */
     p->suction.fit.axis_from_plane = 0;                 /* mean normal within R_g */
     p->suction.score.min_score = 0.0;
     p->suction.seal.check = 0;
